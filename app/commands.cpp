@@ -1,0 +1,140 @@
+// Subcommand options and their wiring to core/ and the exporters.
+#include "app/commands.hpp"
+
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app/run_command.hpp"
+#include "app/signals.hpp"
+#include "core/errors.hpp"
+#include "core/run_summary.hpp"
+#ifdef PROPICE_WITH_RENDER
+#include "app/exporters.hpp"
+#endif
+#include "core/scene.hpp"
+
+namespace propice::app {
+
+namespace {
+
+struct RunArgs {
+  RunOptions run;
+  bool frames = false;
+  bool vtu = false;
+  double frameEvery = 0;
+  std::string size;
+  std::string camera;
+  std::string video;
+};
+
+// "1280x720" -> width, height; throws InputError naming the option.
+void parseSize(const std::string& text, int& width, int& height) {
+  if (text.empty()) return;
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192) {
+    throw InputError("--size " + text, "expected WIDTHxHEIGHT, each 16 .. 8192, e.g. 1280x720");
+  }
+  width = w;
+  height = h;
+}
+
+void addSceneOptions(CLI::App* sub, std::string& scene, std::vector<std::string>& overrides) {
+  sub->add_option("scene", scene, "scene file (TOML), e.g. assets/scenes/milling.toml")->required();
+  sub->add_option("--set", overrides, "override a scene key: --set ice.dx=0.004 (repeatable)");
+}
+
+}  // namespace
+
+void registerCommands(CLI::App& cli, CommandRegistry& registry) {
+  auto runArgs = std::make_shared<RunArgs>();
+  CLI::App* run = cli.add_subcommand("run", "run a scene; writes loads.csv and summary.json");
+  addSceneOptions(run, runArgs->run.scenePath, runArgs->run.overrides);
+  run->add_option("--out", runArgs->run.outDir, "output directory")->capture_default_str();
+  run->add_flag("--quiet", runArgs->run.quiet, "no estimate or progress line");
+  run->add_flag("--frames", runArgs->frames, "render PNG frames to OUT/frames (off-screen)");
+  run->add_option("--frame-every", runArgs->frameEvery, "simulated seconds between frames")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--size", runArgs->size, "frame size WIDTHxHEIGHT (default: the scene's)");
+  run->add_option("--camera", runArgs->camera, "camera preset: iso, side, shaft, cut")
+      ->check(CLI::IsMember({"iso", "side", "shaft", "cut"}));
+  run->add_option("--video", runArgs->video, "also encode the frames to an mp4 (needs ffmpeg)");
+  run->add_flag("--vtu", runArgs->vtu, "write a .pvd series of .vtu particle files to OUT/vtu");
+  registry.add(run, [runArgs] {
+    std::vector<std::string> overrides = runArgs->run.overrides;
+    if (!runArgs->camera.empty()) overrides.push_back("output.camera=" + runArgs->camera);
+    const Scene scene = loadScene(runArgs->run.scenePath, overrides);
+    const auto model = buildModel(scene);
+    installStopHandler();
+    std::vector<std::unique_ptr<SnapshotExporter>> exporters;
+    const bool frames = runArgs->frames || !runArgs->video.empty();
+#ifdef PROPICE_WITH_RENDER
+    const FrameExporterStatus* frameStatus = nullptr;
+    if (frames) {
+      FrameOptions fo;
+      fo.outDir = runArgs->run.outDir;
+      fo.interval_s = runArgs->frameEvery;
+      parseSize(runArgs->size, fo.width, fo.height);
+      fo.videoPath = runArgs->video;
+      exporters.push_back(makeFrameExporter(fo, &frameStatus));
+    }
+    if (runArgs->vtu || scene.output.vtu) {
+      exporters.push_back(
+          makeVtuExporter((std::filesystem::path(runArgs->run.outDir) / "vtu").string(), 0));
+    }
+#else
+    if (frames || runArgs->vtu) {
+      throw InputError("--frames/--video/--vtu", "this propice was built without render/ (VTK)");
+    }
+#endif
+    const int code = runModel(model, runArgs->run, exporters);
+#ifdef PROPICE_WITH_RENDER
+    if (code == 0 && frameStatus && !frameStatus->missingTool().empty()) {
+      std::fprintf(stderr, "propice: error: --video %s: %s (the PNG frames are kept)\n",
+                   runArgs->video.c_str(), frameStatus->missingTool().c_str());
+      return kExitBadInput;
+    }
+#endif
+    return code;
+  });
+
+#ifdef PROPICE_WITH_RENDER
+  auto renderArgs = std::make_shared<RunArgs>();
+  CLI::App* render = cli.add_subcommand("render", "re-render PNG frames from a saved .pvd series");
+  render->add_option("series", renderArgs->run.scenePath, "a .pvd file written by run --vtu")
+      ->required();
+  render->add_option("--out", renderArgs->run.outDir, "output directory")->capture_default_str();
+  render->add_option("--size", renderArgs->size, "frame size WIDTHxHEIGHT");
+  render->add_option("--camera", renderArgs->camera, "camera preset: iso, side, shaft, cut")
+      ->check(CLI::IsMember({"iso", "side", "shaft", "cut"}));
+  render->add_option("--video", renderArgs->video, "also encode an mp4 (needs ffmpeg)");
+  registry.add(render, [renderArgs] {
+    FrameOptions fo;
+    fo.outDir = renderArgs->run.outDir;
+    fo.camera = renderArgs->camera;
+    fo.videoPath = renderArgs->video;
+    parseSize(renderArgs->size, fo.width, fo.height);
+    return renderSeries(renderArgs->run.scenePath, fo);
+  });
+#endif
+
+  auto inspectScene = std::make_shared<std::string>();
+  auto inspectOverrides = std::make_shared<std::vector<std::string>>();
+  CLI::App* inspect =
+      cli.add_subcommand("inspect", "the model's figures as JSON, without stepping");
+  addSceneOptions(inspect, *inspectScene, *inspectOverrides);
+  registry.add(inspect, [inspectScene, inspectOverrides] {
+    const Scene scene = loadScene(*inspectScene, *inspectOverrides);
+    const auto model = buildModel(scene);
+    std::cout << modelFigures(*model, omp_get_max_threads()).dump(2) << "\n";
+    return 0;
+  });
+}
+
+}  // namespace propice::app

@@ -1,0 +1,36 @@
+// propice: the batch tool. Subcommands: run, inspect (and render, bench, study when built).
+// Every user-facing error is printed here, once, with exit code 2.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "core/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"propice: a rigid propeller milling peridynamic ice"};
+  cli.require_subcommand(1);
+  int threads = 0;
+  cli.add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  propice::app::CommandRegistry registry;
+  propice::app::registerCommands(cli, registry);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : propice::kExitBadInput;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+  try {
+    return registry.runSelected();
+  } catch (const propice::InputError& e) {
+    std::fprintf(stderr, "propice: error: %s\n", e.what());
+    return propice::kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "propice: error: %s\n", e.what());
+    return propice::kExitBadInput;
+  }
+}

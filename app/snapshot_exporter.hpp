@@ -1,0 +1,23 @@
+// SnapshotExporter: an output stage plug-in fed with the run's snapshots on the main thread
+// (PNG frames, video, VTU series). The batch run owns the stream; exporters only write.
+#pragma once
+#include <string>
+
+#include "core/model.hpp"
+#include "core/snapshot.hpp"
+
+namespace propice::app {
+
+class SnapshotExporter {
+ public:
+  virtual ~SnapshotExporter() = default;
+  virtual std::string name() const = 0;
+  // Simulated time between outputs [s]; the run publishes snapshots at the smallest.
+  virtual double interval() const = 0;
+  virtual void begin(const Model& model) = 0;
+  virtual void write(const Snapshot& snapshot) = 0;
+  // `complete` is false after an interrupt; the exporter says what it wrote.
+  virtual void end(bool complete) = 0;
+};
+
+}  // namespace propice::app

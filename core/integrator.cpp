@@ -1,0 +1,90 @@
+// Velocity Verlet step with supports, contact and load sampling, and the initial state.
+#include "core/integrator.hpp"
+
+#include "core/boundary.hpp"
+#include "core/pmb_forces.hpp"
+
+namespace propice {
+
+namespace {
+
+// Held particles move at the feed velocity whatever their bonds pull; what the bonds pull
+// on them is the support's reaction, booked for the momentum balance.
+void halfKick(const Model& model, State& state, double halfDt) {
+  const double inverseMass = 1.0 / model.particleMass;
+  const Vec3 feed = model.scene.boundary.feedVelocity;
+  const std::size_t n = model.particleCount();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (model.held[i]) {
+      state.velocity[i] = feed;
+    } else {
+      state.velocity[i] += (halfDt * inverseMass) * state.force[i];
+    }
+  }
+  state.supportImpulseOnIce -= halfDt * state.heldForce;
+  state.contactImpulseOnIce += halfDt * state.indenterForce.force;
+  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
+    if (!model.bodies[b].spec.indenterStiffness) continue;
+    const Vec3 centre = model.bodies[b].poseAt(state.time).translation;
+    state.loads.addImpulse(b, 0, -halfDt * state.indenterForce.force, centre, centre);
+  }
+}
+
+void evaluateForces(const Model& model, State& state) {
+  state.heldForce = computeForces(model, state);
+  state.indenterForce = applyIndenterForces(model, state, state.time);
+}
+
+}  // namespace
+
+StepStats step(const Model& model, State& state) {
+  StepStats stats;
+  const double dt = model.time.dt;
+  const std::size_t n = model.particleCount();
+
+  halfKick(model, state, 0.5 * dt);
+  state.work.previousPosition = state.position;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) state.position[i] += dt * state.velocity[i];
+
+  stats.contact = resolveContacts(model, state, state.time, dt);
+  state.time += dt;
+  ++state.step;
+  evaluateForces(model, state);
+  halfKick(model, state, 0.5 * dt);
+  stats.sampled = state.loads.sampleIfDue(state.time, model.bodies);
+  return stats;
+}
+
+State makeInitialState(const Model& model) {
+  State s;
+  const std::size_t n = model.particleCount();
+  s.position = model.reference;
+  s.velocity = initialVelocities(model.scene, model.reference, model.held);
+  s.force.assign(n, Vec3::Zero());
+  s.broken.assign(model.bonds.size(), 0);
+  s.brokenCount.assign(n, 0);
+  s.stretchLimit.assign(n, model.material.criticalStretch);
+  s.work.previousPosition = s.position;
+  s.loads.reset(model.bodies, model.scene.output.loadInterval);
+  evaluateForces(model, s);
+  s.initialMomentum = iceMomentum(model, s);
+  return s;
+}
+
+EnergyTerms energy(const Model& model, const State& state) {
+  EnergyTerms e;
+  for (const Vec3& v : state.velocity) e.kinetic += 0.5 * model.particleMass * v.squaredNorm();
+  e.elastic = state.elasticEnergy;
+  e.shortRange = state.shortRangeEnergy;
+  return e;
+}
+
+Vec3 iceMomentum(const Model& model, const State& state) {
+  Vec3 p = Vec3::Zero();
+  for (const Vec3& v : state.velocity) p += model.particleMass * v;
+  return p;
+}
+
+}  // namespace propice

@@ -1,0 +1,125 @@
+// Model set-up: lattice, bonds, supports, bodies and the time step, with the checks that
+// turn a physically invalid scene into a clear error.
+#include "core/model.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/boundary.hpp"
+#include "core/errors.hpp"
+#include "core/lattice.hpp"
+
+namespace propice {
+
+namespace {
+std::string seconds(double s) {
+  std::ostringstream o;
+  o.precision(4);
+  o << s << " s";
+  return o.str();
+}
+}  // namespace
+
+double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles) {
+  // Each bond contributes to both ends' sums.
+  std::vector<double> sum(particles, 0.0);
+  for (std::size_t i = 0; i < particles; ++i) {
+    for (std::uint32_t b = bonds.offset[i]; b < bonds.offset[i + 1]; ++b) {
+      const double term = material.volume * bonds.classFactor[bonds.lengthClass[b]] *
+                          material.micromodulus / bonds.length(b);
+      sum[i] += term;
+      sum[bonds.partner[b]] += term;
+    }
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  for (double s : sum) {
+    if (s > 0) dt = std::min(dt, std::sqrt(2.0 * material.density / s));
+  }
+  return dt;
+}
+
+std::shared_ptr<const Model> buildModel(const Scene& scene) {
+  auto model = std::make_shared<Model>();
+  model->scene = scene;
+  model->material = makeMaterial(scene.ice);
+  const PmbMaterial& mat = model->material;
+  model->reference = makeLattice(scene.ice);
+  if (model->reference.empty()) {
+    throw InputError(scene.sourcePath + ": ice", "the block holds no particle at this dx");
+  }
+  if (model->reference.size() > std::numeric_limits<std::uint32_t>::max() / 2) {
+    throw InputError(scene.sourcePath + ": ice.dx", "gives more particles than supported");
+  }
+  model->particleMass = mat.density * mat.volume;
+  model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
+  model->held = heldParticles(scene.boundary, model->reference, mat.horizon);
+
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    model->bodies.push_back(makeRigidBody(scene.bodies[b], mat.dx));
+    const RigidBody& body = model->bodies.back();
+    const BodyPose pose = body.poseAt(0);
+    std::size_t inside = 0;
+    for (const Vec3& p : model->reference) {
+      if (body.spec.indenterStiffness) {
+        inside += (p - pose.translation).norm() < body.spec.radius;
+      } else if ((p - pose.translation).norm() <= body.boundingRadius &&
+                 body.grid.inside(pose.rotation.transpose() * (p - pose.translation))) {
+        ++inside;
+      }
+    }
+    if (inside > 0) {
+      throw InputError(
+          scene.sourcePath + ": body." + std::to_string(b) + " (" + body.spec.name + ")",
+          "overlaps the ice at t = 0 (" + std::to_string(inside) +
+              " particles inside it); move the body or the block apart");
+    }
+  }
+
+  TimeStepInfo& time = model->time;
+  time.stableBound = stableTimeStep(mat, model->bonds, model->particleCount());
+  if (!std::isfinite(time.stableBound)) {
+    throw InputError(scene.sourcePath + ": ice.horizon_factor",
+                     "no particle has a bond; increase horizon_factor or the block size");
+  }
+  if (scene.time.dt) {
+    time.dt = *scene.time.dt;
+    if (time.dt > time.stableBound && !scene.time.allowUnstableDt) {
+      throw InputError(scene.sourcePath + ": time.dt",
+                       "is " + seconds(time.dt) + ", above the stable bound " +
+                           seconds(time.stableBound) +
+                           " (Silling & Askari 2005); lower it, or set "
+                           "time.allow_unstable_dt = true for a stability study");
+    }
+  } else {
+    time.dt = scene.time.safetyFactor * time.stableBound;
+    if (scene.time.safetyFactor > 1 && !scene.time.allowUnstableDt) {
+      throw InputError(scene.sourcePath + ": time.safety_factor",
+                       "is above 1, which exceeds the stable bound; set "
+                       "time.allow_unstable_dt = true for a stability study");
+    }
+  }
+  time.steps = scene.time.steps
+                   ? *scene.time.steps
+                   : static_cast<long>(std::ceil(*scene.time.duration / time.dt - 1e-9));
+  return model;
+}
+
+CostEstimate estimateCost(const Model& model, int threads) {
+  // Bond updates per second per thread on the reference machine (2-core Debian 12 VM),
+  // measured with `propice bench`; docs/performance.md keeps the figure current.
+  constexpr double kRatePerThread = 6.5e7;
+  CostEstimate c;
+  c.particles = model.particleCount();
+  c.bonds = model.bonds.size();
+  c.dt = model.time.dt;
+  c.steps = model.time.steps;
+  c.bondUpdates = static_cast<double>(c.bonds) * static_cast<double>(c.steps);
+  c.assumedRate = kRatePerThread * std::max(1, threads);
+  c.expectedWallTime = c.bondUpdates / c.assumedRate;
+  return c;
+}
+
+}  // namespace propice

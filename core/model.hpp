@@ -1,0 +1,53 @@
+// Model: everything fixed once a scene is set up (lattice, bonds, material, bodies, time
+// step). Built once, never changed by stepping; shared read-only by the worker and viewers.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/bonds.hpp"
+#include "core/material.hpp"
+#include "core/rigid_body.hpp"
+#include "core/scene.hpp"
+
+namespace propice {
+
+struct TimeStepInfo {
+  double stableBound = 0;  // Silling–Askari dt_crit [s]
+  double dt = 0;           // the step used [s]
+  long steps = 0;          // steps to run
+};
+
+struct Model {
+  Scene scene;
+  PmbMaterial material;
+  std::vector<Vec3> reference;     // particle reference positions [m]
+  std::vector<std::uint8_t> held;  // 1: moves with the feed velocity (boundary condition)
+  BondList bonds;
+  std::vector<RigidBody> bodies;
+  TimeStepInfo time;
+  double particleMass = 0;  // rho V [kg]
+
+  std::size_t particleCount() const { return reference.size(); }
+};
+
+// dt_crit = min_i sqrt(2 rho / sum_j V_j beta_ij c / |xi_ij|)  (Silling & Askari 2005, eq. 35).
+double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles);
+
+// Builds and validates the model; throws InputError naming the scene key at fault (dt above
+// the bound, a body overlapping the ice at t = 0, ...).
+std::shared_ptr<const Model> buildModel(const Scene& scene);
+
+// The cost a run will have, shown before it starts.
+struct CostEstimate {
+  std::size_t particles = 0;
+  std::size_t bonds = 0;
+  double dt = 0;
+  long steps = 0;
+  double bondUpdates = 0;       // bonds * steps
+  double expectedWallTime = 0;  // [s] at `assumedRate`
+  double assumedRate = 0;       // bond updates per second assumed for this machine
+};
+CostEstimate estimateCost(const Model& model, int threads);
+
+}  // namespace propice

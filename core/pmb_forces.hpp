@@ -1,0 +1,32 @@
+// The PMB bond loop (Silling & Askari 2005; LAMMPS pair peri/pmb) and the short-range
+// repulsion between particles: fills State::force, breaks bonds past the critical stretch.
+#pragma once
+#include "core/model.hpp"
+#include "core/state.hpp"
+
+namespace propice {
+
+// Evaluates forces at state.position; returns the summed force on held particles [N] (the
+// support's reaction, for the momentum balance). Deterministic for a fixed thread count:
+// each thread adds into its own buffer and the buffers are summed in thread order.
+Vec3 computeForces(const Model& model, State& state);
+
+// One bond's force on particle i [N] for current separation d = x_j - x_i, reference length
+// r0 and partial-volume factor beta; `stretch` receives s. Shared by the kernel and tests.
+inline Vec3 pmbBondForce(const PmbMaterial& m, const Vec3& d, double r0, double beta,
+                         double* stretch) {
+  const double r = d.norm();
+  double dr = r - r0;
+  if (std::abs(dr) < 2.2204e-16) dr = 0;  // LAMMPS: avoid round-off forces at rest
+  const double s = dr / r0;
+  *stretch = s;
+  if (r <= 0) return Vec3::Zero();
+  return (m.micromodulus * s * beta * m.volume * m.volume / r) * d;
+}
+
+// Short-range contact distance d_ij = min(0.9 |xi|, 1.35 dx) (LAMMPS peri/pmb).
+inline double shortRangeDistance(double r0, double dx) {
+  return std::min(0.9 * r0, 1.35 * dx);
+}
+
+}  // namespace propice

@@ -1,0 +1,31 @@
+// RigidBody: a body's fixed data (panels, broad phase, prescribed motion) and its pose at
+// any time. Bodies are kinematic: their motion is given, the ice pushes back on them only
+// through the reported loads.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/panel_grid.hpp"
+#include "core/panels.hpp"
+#include "core/scene.hpp"
+#include "core/snapshot.hpp"
+
+namespace propice {
+
+struct RigidBody {
+  BodySpec spec;
+  PanelMesh mesh;                     // body frame: spin axis +x, centre at the origin
+  PanelGrid grid;                     // broad phase in the body frame
+  Mat3 axisFrame = Mat3::Identity();  // rotates body +x onto spec.axis
+  double boundingRadius = 0;          // [m], body frame, about the centre
+
+  double angleAt(double t) const;   // [rad] about the spin axis
+  BodyPose poseAt(double t) const;  // world = R body + c
+  Vec3 angularVelocity() const;     // [rad/s], world
+  // Velocity of the body's material point at world position p [m/s].
+  Vec3 velocityAt(const Vec3& p, double t) const;
+};
+
+RigidBody makeRigidBody(const BodySpec& spec, double dx);
+
+}  // namespace propice

@@ -1,0 +1,113 @@
+// Scene: a validated description of one simulation in SI units, read from a TOML file
+// (assets/scenes/*.toml) with optional `key=value` overrides. docs/scene-format.md lists
+// every key; this file is where they are read and checked.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace propice {
+
+enum class PartialVolume { None, LammpsTaper };
+enum class ContactDetection { Continuous, EndOfStep };
+enum class BodyShape { Propeller, Sphere, Box, Cylinder };
+enum class Precision { Double, Float };
+
+struct IceSpec {
+  Vec3 size = Vec3::Zero();    // block edge lengths [m]
+  Vec3 center = Vec3::Zero();  // block centre at t = 0 [m]
+  std::string shape = "box";   // "box" or "cylinder"
+  int cylinderAxis = 2;        // 0,1,2 = x,y,z; the other two edges of `size` are the diameter
+  // false: points at cell centres of the block; true: points at integer multiples of dx that
+  // lie inside the region, boundary included (LAMMPS `lattice sc` + `create_atoms`).
+  bool latticeAtOrigin = false;
+  double dx = 0;                          // lattice spacing [m]
+  double horizonFactor = 3.015;           // m = delta / dx [-]
+  double density = 900;                   // [kg/m^3]
+  double youngsModulus = 0;               // E [Pa]
+  double fractureEnergy = 0;              // G0 [J/m^2]; used when criticalStretch is not given
+  std::optional<double> criticalStretch;  // s00 [-]
+  std::optional<double> micromodulus;     // c [N/m^6]; overrides the E-derived value
+  double alpha = 0;                       // s0 = s00 - alpha * s_min [-]
+  PartialVolume partialVolume = PartialVolume::None;
+  bool shortRange = true;               // repulsion between particles that are not bonded
+  Vec3 initialVelocity = Vec3::Zero();  // [m/s]
+  std::vector<std::string> notches;     // reserved: pre-cracks (none shipped yet)
+};
+
+// A Gaussian velocity pulse along x: v_x = amplitude * exp(-((x - center) / width)^2).
+struct PulseSpec {
+  bool enabled = false;
+  double amplitude = 0;  // [m/s]
+  double center = 0;     // [m]
+  double width = 0;      // [m]
+};
+
+struct BoundarySpec {
+  Vec3 feedVelocity = Vec3::Zero();  // velocity imposed on held particles [m/s]
+  std::string heldFace = "none";     // "+x","-x","+y","-y","+z","-z" or "none"
+  double heldDepth = 0;              // thickness of the held layer [m]; 0 -> one horizon
+  bool feedWholeBlock = true;        // the whole block starts at the feed velocity
+};
+
+struct BodySpec {
+  std::string name;
+  BodyShape shape = BodyShape::Sphere;
+  std::string geometryFile;      // propeller geometry (absolute path after loading)
+  int radialPanels = 12;         // propeller: panels along the span per side
+  int chordwisePanels = 12;      // propeller: panels along the chord per side
+  double radius = 0;             // sphere / cylinder [m]
+  double length = 0;             // cylinder [m]
+  Vec3 boxSize = Vec3::Zero();   // box [m]
+  int resolution = 16;           // primitive panel resolution
+  Vec3 center = Vec3::Zero();    // body centre at t = 0 [m]
+  Vec3 axis = Vec3::UnitX();     // spin axis (unit)
+  double rotationRate = 0;       // [rev/s], right-handed about axis
+  double initialAngle = 0;       // [rad]
+  Vec3 velocity = Vec3::Zero();  // translation [m/s]
+  ContactDetection detection = ContactDetection::Continuous;
+  double friction = 0;  // Coulomb coefficient [-]
+  // LAMMPS-compatible spherical indenter force K (R - r)^2 instead of panel contact.
+  std::optional<double> indenterStiffness;  // K [N/m^3]
+};
+
+struct TimeSpec {
+  std::optional<double> duration;  // [s]
+  std::optional<long> steps;
+  std::optional<double> dt;  // [s]; default: safetyFactor * Silling–Askari bound
+  double safetyFactor = 0.8;
+  bool allowUnstableDt = false;  // accept dt above the bound (stability studies)
+};
+
+struct OutputSpec {
+  double loadInterval = 1e-4;  // load sampling interval [s]
+  bool vtu = false;            // write a .pvd series of .vtu particle files
+  double vtuInterval = 0;      // [s]; 0 -> 20 files over the run
+  double frameInterval = 0;    // [s] of simulated time between frames; 0 -> auto
+  std::string camera = "iso";  // iso | side | shaft | cut
+  int width = 1280, height = 720;
+};
+
+struct Scene {
+  std::string name;
+  std::string description;  // one paragraph shown in inspect and the GUI's teaching panel
+  std::string sourcePath;   // the scene file it came from
+  IceSpec ice;
+  BoundarySpec boundary;
+  PulseSpec pulse;
+  std::vector<BodySpec> bodies;
+  TimeSpec time;
+  OutputSpec output;
+  Precision precision = Precision::Double;
+  std::string tomlText;  // the scene as run (after overrides), for summary.json
+};
+
+// Reads and validates a scene. Overrides are "dotted.key=value" with TOML values
+// (numbers, strings in quotes or bare words, arrays [a,b,c]). Throws InputError.
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene parseScene(const std::string& tomlText, const std::string& sourceName,
+                 const std::vector<std::string>& overrides = {});
+
+}  // namespace propice

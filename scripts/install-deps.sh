@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs what propice needs to build, test and render, from Debian 12's archive (as root).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config clang-format
+  libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+  libvtk9-dev libosmesa6-dev libglfw3-dev libimgui-dev
+  xvfb xauth xdotool imagemagick ffmpeg
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
+fi

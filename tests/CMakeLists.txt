@@ -1,0 +1,13 @@
+# Unit and property tests of core/ (one binary, run through ctest).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB PROPICE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(propice_tests ${PROPICE_TEST_SOURCES})
+target_compile_options(propice_tests PRIVATE ${PROPICE_WARNINGS})
+target_link_libraries(propice_tests PRIVATE propice_core GTest::gtest_main)
+target_compile_definitions(propice_tests PRIVATE PROPICE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(propice_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(TARGET propice_render AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()

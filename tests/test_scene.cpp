@@ -1,0 +1,97 @@
+// Scene files: strict keys, clear errors for malformed or physically invalid input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/errors.hpp"
+#include "test_support.hpp"
+
+using namespace propice;
+
+namespace {
+const std::string kValid = R"(
+name = "tiny"
+[ice]
+size = [0.004, 0.004, 0.004]
+dx = 0.001
+youngs_modulus = 5e9
+fracture_energy = 10
+[time]
+steps = 2
+)";
+
+std::string errorOf(const std::string& toml, const std::vector<std::string>& overrides = {}) {
+  try {
+    test::modelFromToml(toml, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Scene, ValidSceneLoads) {
+  const auto model = test::modelFromToml(kValid);
+  EXPECT_EQ(model->scene.name, "tiny");
+  EXPECT_EQ(model->particleCount(), 64u);
+}
+
+TEST(Scene, MalformedTomlNamesTheLine) {
+  const std::string e = errorOf("name = \"x\"\n[ice\nsize = 1\n");
+  EXPECT_NE(e.find("inline.toml:2"), std::string::npos) << e;
+}
+
+TEST(Scene, UnknownKeyIsNamedWithTheAllowedOnes) {
+  std::string toml = kValid;
+  toml.replace(toml.find("dx ="), 2, "ddx = 0.001\ndx");
+  const std::string e = errorOf(toml);
+  EXPECT_NE(e.find("ice.ddx"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("youngs_modulus"), std::string::npos) << e;
+}
+
+TEST(Scene, PhysicallyInvalidValuesSayWhy) {
+  EXPECT_NE(errorOf(kValid, {"ice.youngs_modulus=-1"}).find("ice.youngs_modulus"),
+            std::string::npos);
+  EXPECT_NE(errorOf(kValid, {"ice.dx=0.01"}).find("larger than the block"), std::string::npos);
+  EXPECT_NE(errorOf(kValid, {"ice.horizon_factor=0.5"}).find("horizon_factor"), std::string::npos);
+  EXPECT_NE(errorOf(kValid, {"time.dt=1"}).find("above the stable bound"), std::string::npos);
+  EXPECT_NE(errorOf(kValid, {"output.camera=\"top\""}).find("allowed"), std::string::npos);
+}
+
+TEST(Scene, UnstableDtIsAllowedOnlyWhenAsked) {
+  const auto model = test::modelFromToml(kValid, {"time.dt=1e-5", "time.allow_unstable_dt=true"});
+  EXPECT_GT(model->time.dt, model->time.stableBound);
+}
+
+TEST(Scene, BodyOverlappingTheIceIsRefused) {
+  const std::string toml = kValid + R"(
+[[body]]
+shape = "sphere"
+radius = 0.003
+)";
+  const std::string e = errorOf(toml);
+  EXPECT_NE(e.find("overlaps the ice"), std::string::npos) << e;
+  EXPECT_NE(e.find("body.0"), std::string::npos) << e;
+}
+
+TEST(Scene, OverridesReachNestedAndBodyKeys) {
+  const std::string toml = kValid + R"(
+[[body]]
+shape = "sphere"
+radius = 0.001
+center = [0.01, 0, 0]
+)";
+  const auto model = test::modelFromToml(toml, {"body.0.radius=0.002", "ice.dx=0.002"});
+  EXPECT_DOUBLE_EQ(model->scene.bodies[0].radius, 0.002);
+  EXPECT_EQ(model->particleCount(), 8u);
+}
+
+TEST(Scene, ShippedScenesLoad) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(PROPICE_SOURCE_DIR) + "/assets/scenes")) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(buildModel(loadScene(entry.path().string())));
+  }
+}
