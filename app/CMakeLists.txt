@@ -1,7 +1,7 @@
 # app/: the executables. propice (batch: run, inspect, render) and propice-gui.
-set(PROPICE_APP_SOURCES commands.cpp run_command.cpp progress.cpp signals.cpp)
+set(PROPICE_APP_SOURCES commands.cpp run_command.cpp progress.cpp signals.cpp bench_command.cpp)
 if(TARGET propice_render)
-  list(APPEND PROPICE_APP_SOURCES exporters.cpp)
+  list(APPEND PROPICE_APP_SOURCES exporters.cpp study_command.cpp)
 endif()
 add_library(propice_app STATIC ${PROPICE_APP_SOURCES})
 target_compile_options(propice_app PRIVATE ${PROPICE_WARNINGS})

@@ -9,12 +9,14 @@
 #include <memory>
 #include <sstream>
 
+#include "app/bench_command.hpp"
 #include "app/run_command.hpp"
 #include "app/signals.hpp"
 #include "core/errors.hpp"
 #include "core/run_summary.hpp"
 #ifdef PROPICE_WITH_RENDER
 #include "app/exporters.hpp"
+#include "app/study_command.hpp"
 #endif
 #include "core/scene.hpp"
 
@@ -32,6 +34,7 @@ struct RunArgs {
   std::string video;
 };
 
+#ifdef PROPICE_WITH_RENDER
 // "1280x720" -> width, height; throws InputError naming the option.
 void parseSize(const std::string& text, int& width, int& height) {
   if (text.empty()) return;
@@ -44,6 +47,7 @@ void parseSize(const std::string& text, int& width, int& height) {
   width = w;
   height = h;
 }
+#endif
 
 void addSceneOptions(CLI::App* sub, std::string& scene, std::vector<std::string>& overrides) {
   sub->add_option("scene", scene, "scene file (TOML), e.g. assets/scenes/milling.toml")->required();
@@ -135,6 +139,11 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
     std::cout << modelFigures(*model, omp_get_max_threads()).dump(2) << "\n";
     return 0;
   });
+#ifdef PROPICE_WITH_RENDER
+  addStudyCommands(cli, registry);
+#endif
+  // `propice bench` (issue 6): app/bench_command.cpp.
+  addBenchCommand(cli, registry);
 }
 
 }  // namespace propice::app

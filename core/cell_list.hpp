@@ -1,6 +1,11 @@
-// CellList: uniform grid binning of points (counting sort), for fixed-radius neighbour
-// queries in O(N). Used to find bonds at set-up and unbonded close pairs during a run.
+// CellList: points binned into cubic cells by a spatial hash (counting sort), for
+// fixed-radius neighbour queries in O(N). A hash rather than a dense grid because fragments
+// can fly far from the block: the table size follows the number of points, not the extent.
+// Used to find bonds at set-up and unbonded close pairs during a run.
 #pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -10,38 +15,41 @@ namespace propice {
 
 class CellList {
  public:
-  // Bins `points` into cubic cells of edge `cellSize` over their bounding box.
+  // Bins `points` into cubic cells of edge `cellSize`.
   void build(const std::vector<Vec3>& points, double cellSize);
 
-  // Calls visit(j) for every point j in the 27 cells around p (a superset of the points
-  // within cellSize of p; the caller checks the distance).
+  // Calls visit(j) once for every point j in the 27 cells around p (a superset of the
+  // points within cellSize of p; the caller checks the distance).
   template <class Visit>
   void forEachNear(const Vec3& p, Visit&& visit) const {
-    const Eigen::Vector3i c = cellOf(p);
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = c.z() + dz;
-      if (z < 0 || z >= dims_.z()) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = c.y() + dy;
-        if (y < 0 || y >= dims_.y()) continue;
-        for (int dxc = -1; dxc <= 1; ++dxc) {
-          const int x = c.x() + dxc;
-          if (x < 0 || x >= dims_.x()) continue;
-          const std::size_t cell = (static_cast<std::size_t>(z) * dims_.y() + y) * dims_.x() + x;
-          for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) visit(items_[k]);
-        }
-      }
+    std::array<std::uint32_t, 27> buckets;
+    int count = 0;
+    const long cx = cellCoord(p.x()), cy = cellCoord(p.y()), cz = cellCoord(p.z());
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) buckets[count++] = bucketOf(cx + dx, cy + dy, cz + dz);
+    // Two neighbouring cells may share a bucket: visit each bucket once.
+    std::sort(buckets.begin(), buckets.end());
+    const auto end = std::unique(buckets.begin(), buckets.end());
+    for (auto b = buckets.begin(); b != end; ++b) {
+      for (std::uint32_t k = start_[*b]; k < start_[*b + 1]; ++k) visit(items_[k]);
     }
   }
 
  private:
-  Eigen::Vector3i cellOf(const Vec3& p) const;
+  long cellCoord(double v) const { return static_cast<long>(std::floor(v * inverseCell_)); }
+  std::uint32_t bucketOf(long x, long y, long z) const {
+    // Teschner et al. 2003 spatial hash.
+    const auto h = static_cast<std::uint64_t>(x * 73856093L) ^ static_cast<std::uint64_t>(y * 19349663L) ^
+                   static_cast<std::uint64_t>(z * 83492791L);
+    return static_cast<std::uint32_t>(h & mask_);
+  }
 
-  Vec3 origin_ = Vec3::Zero();
   double inverseCell_ = 1;
-  Eigen::Vector3i dims_ = Eigen::Vector3i::Ones();
-  std::vector<std::uint32_t> start_;  // cells + 1 offsets into items_
-  std::vector<std::uint32_t> items_;  // point indices sorted by cell
+  std::uint64_t mask_ = 0;
+  std::vector<std::uint32_t> start_;  // buckets + 1 offsets into items_
+  std::vector<std::uint32_t> items_;  // point indices sorted by bucket
+  std::vector<std::uint32_t> bucketIndex_;
 };
 
 }  // namespace propice

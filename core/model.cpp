@@ -11,6 +11,7 @@
 #include "core/boundary.hpp"
 #include "core/errors.hpp"
 #include "core/lattice.hpp"
+#include "core/reach.hpp"
 
 namespace propice {
 
@@ -21,6 +22,39 @@ std::string seconds(double s) {
   o << s << " s";
   return o.str();
 }
+// ice.extent = "auto": drop the particles no body can reach (plus the margin) and hold the
+// last horizon of what is kept, where the block was cut.
+void keepReachablePart(Model& model) {
+  const Scene& scene = model.scene;
+  if (model.bodies.empty()) {
+    throw InputError(scene.sourcePath + ": ice.extent", "\"auto\" needs at least one [[body]]");
+  }
+  if (!scene.time.duration) {
+    throw InputError(scene.sourcePath + ": ice.extent",
+                     "\"auto\" needs time.duration (the reach depends on how long the run is)");
+  }
+  const Vec3 iceVelocity = scene.boundary.feedVelocity.squaredNorm() > 0
+                               ? scene.boundary.feedVelocity
+                               : scene.ice.initialVelocity;
+  const double horizon = model.material.horizon;
+  const std::vector<ReachClass> reach =
+      classifyReach(model.reference, model.bodies, iceVelocity, *scene.time.duration,
+                    scene.ice.autoMarginHorizons * horizon, horizon);
+  std::vector<Vec3> kept;
+  std::vector<std::uint8_t> held;
+  for (std::size_t i = 0; i < model.reference.size(); ++i) {
+    if (reach[i] == ReachClass::Outside) continue;
+    kept.push_back(model.reference[i]);
+    held.push_back(model.held[i] || reach[i] == ReachClass::Held ? 1 : 0);
+  }
+  if (kept.empty()) {
+    throw InputError(scene.sourcePath + ": ice.extent",
+                     "no body reaches the block during the run; use extent = \"block\"");
+  }
+  model.reference = std::move(kept);
+  model.held = std::move(held);
+}
+
 }  // namespace
 
 double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles) {
@@ -54,12 +88,16 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
     throw InputError(scene.sourcePath + ": ice.dx", "gives more particles than supported");
   }
   model->particleMass = mat.density * mat.volume;
-  model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
+  model->fullBlockParticles = model->reference.size();
   model->held = heldParticles(scene.boundary, model->reference, mat.horizon);
-
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     model->bodies.push_back(makeRigidBody(scene.bodies[b], mat.dx));
-    const RigidBody& body = model->bodies.back();
+  }
+  if (scene.ice.autoExtent) keepReachablePart(*model);
+  model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
+
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const RigidBody& body = model->bodies[b];
     const BodyPose pose = body.poseAt(0);
     std::size_t inside = 0;
     for (const Vec3& p : model->reference) {

@@ -27,6 +27,8 @@ struct Model {
   std::vector<RigidBody> bodies;
   TimeStepInfo time;
   double particleMass = 0;  // rho V [kg]
+  // Particles the whole block would have; more than particleCount() with ice.extent = "auto".
+  std::size_t fullBlockParticles = 0;
 
   std::size_t particleCount() const { return reference.size(); }
 };

@@ -1,5 +1,6 @@
-// PMB forces: the bond loop over compressed rows, then unbonded short-range pairs among
-// particles that have lost a bond (only there can fragments meet).
+// PMB forces, the plain reference kernel: the bond loop over compressed rows, then unbonded
+// short-range pairs among particles that have lost a bond (only there can fragments meet).
+// The fast kernels (pmb_forces_fast.cpp) are tested against this one.
 #include "core/pmb_forces.hpp"
 
 #include <omp.h>
@@ -35,7 +36,7 @@ void collectDamaged(const State& state, std::vector<std::uint32_t>& damaged) {
 
 }  // namespace
 
-Vec3 computeForces(const Model& model, State& state) {
+Vec3 computeForcesReference(const Model& model, State& state) {
   const int threads = omp_get_max_threads();
   prepareWorkspace(model, state, threads);
   const PmbMaterial& mat = model.material;
@@ -172,6 +173,10 @@ Vec3 computeForces(const Model& model, State& state) {
     if (model.held[i]) heldForce += state.force[i];
   }
   return heldForce;
+}
+
+Vec3 computeForces(const Model& model, State& state) {
+  return computeForcesFast(model, state, model.scene.precision);
 }
 
 }  // namespace propice

@@ -1,15 +1,30 @@
 // The PMB bond loop (Silling & Askari 2005; LAMMPS pair peri/pmb) and the short-range
 // repulsion between particles: fills State::force, breaks bonds past the critical stretch.
 #pragma once
+#include <algorithm>
+#include <cmath>
+
 #include "core/model.hpp"
 #include "core/state.hpp"
 
 namespace propice {
 
 // Evaluates forces at state.position; returns the summed force on held particles [N] (the
-// support's reaction, for the momentum balance). Deterministic for a fixed thread count:
-// each thread adds into its own buffer and the buffers are summed in thread order.
+// support's reaction, for the momentum balance). Breaks bonds past s0 and updates s0 (the
+// LAMMPS alpha rule). Uses the fast kernel in the scene's precision (Scene::precision).
 Vec3 computeForces(const Model& model, State& state);
+
+// The plain kernel, kept as the reference the fast ones are tested against. Deterministic
+// for a fixed thread count: each thread adds into its own full-size buffer and the buffers
+// are summed in thread order.
+Vec3 computeForcesReference(const Model& model, State& state);
+
+// The fast kernel (pmb_forces_fast.cpp): the same physics, equal to the reference to
+// round-off in double. Rows are split between threads by bond count; each thread writes its
+// own rows directly and the few rows past its block into a small halo buffer, merged in
+// thread order (deterministic for a fixed thread count). Precision::Float evaluates bonds
+// in float (positions relative to the block centre) and accumulates forces in float.
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision);
 
 // One bond's force on particle i [N] for current separation d = x_j - x_i, reference length
 // r0 and partial-volume factor beta; `stretch` receives s. Shared by the kernel and tests.

@@ -45,6 +45,8 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   nlohmann::json j;
   j["scene"] = model.scene.name;
   j["particles"] = model.particleCount();
+  j["full_block_particles"] = model.fullBlockParticles;
+  j["extent"] = model.scene.ice.autoExtent ? "auto" : "block";
   j["bonds"] = model.bonds.size();
   j["bonds_per_particle"] =
       2.0 * model.bonds.size() / std::max<std::size_t>(1, model.particleCount());

@@ -80,6 +80,8 @@ IceSpec readIce(TableReader r) {
   const std::string axis = r.string("cylinder_axis", "z", {"x", "y", "z"});
   ice.cylinderAxis = axis[0] - 'x';
   ice.latticeAtOrigin = r.string("lattice", "centered", {"centered", "origin"}) == "origin";
+  ice.autoExtent = r.string("extent", "block", {"block", "auto"}) == "auto";
+  ice.autoMarginHorizons = r.number("auto_margin_horizons", 3, 1, 100);
   ice.size = r.vec3("size", std::nullopt);
   for (int k = 0; k < 3; ++k) {
     if (!(ice.size[k] > 0)) throw InputError(r.where("size"), "every edge must be > 0 [m]");

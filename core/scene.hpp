@@ -23,6 +23,11 @@ struct IceSpec {
   // false: points at cell centres of the block; true: points at integer multiples of dx that
   // lie inside the region, boundary included (LAMMPS `lattice sc` + `create_atoms`).
   bool latticeAtOrigin = false;
+  // "block": discretize the whole block. "auto": only the part the bodies can reach during
+  // the run (swept volume plus feed travel), plus `autoMarginHorizons` horizons; the cut
+  // faces are held like the far face (core/reach.hpp).
+  bool autoExtent = false;
+  double autoMarginHorizons = 3;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]

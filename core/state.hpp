@@ -2,6 +2,7 @@
 // A checkpoint is this plus the scene it came from.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/load_recorder.hpp"
@@ -10,6 +11,21 @@
 
 namespace propice {
 
+// Scratch of the fast force kernel (core/pmb_forces_fast.cpp): packed positions, force
+// accumulators, halo buffers and the thread split, built at the first force evaluation.
+// A copy starts empty (the copy rebuilds it), so copied States never share scratch.
+class FastKernelScratch {
+ public:
+  struct Data;
+  FastKernelScratch();
+  ~FastKernelScratch();
+  FastKernelScratch(const FastKernelScratch&);
+  FastKernelScratch& operator=(const FastKernelScratch&);
+  FastKernelScratch(FastKernelScratch&&) noexcept;
+  FastKernelScratch& operator=(FastKernelScratch&&) noexcept;
+  std::unique_ptr<Data> data;
+};
+
 // Scratch space reused every step; part of State so that stepping allocates nothing.
 struct Workspace {
   std::vector<std::vector<Vec3>> threadForce;           // per OpenMP thread, one entry per particle
@@ -17,6 +33,7 @@ struct Workspace {
   std::vector<std::vector<std::uint32_t>> threadBroken;  // bonds broken this step, per thread
   std::vector<Vec3> previousPosition;
   std::vector<std::uint32_t> damaged;  // particles with a broken bond (short-range sources)
+  FastKernelScratch fast;
 };
 
 struct EnergyTerms {

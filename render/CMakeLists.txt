@@ -29,6 +29,7 @@ if(NOT PROPICE_OSMESA_INCLUDE_DIR OR NOT PROPICE_OSMESA_LIBRARY)
 endif()
 
 add_library(propice_render STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/charts.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/colormap.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/demo_scene.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/frame_writer.cpp

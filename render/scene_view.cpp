@@ -547,7 +547,7 @@ void SceneView::Impl::updateChart(const Snapshot& s) {
   auto* t = vtkFloatArray::SafeDownCast(loads->GetColumn(0));
   auto* fx = vtkFloatArray::SafeDownCast(loads->GetColumn(1));
   auto* mx = vtkFloatArray::SafeDownCast(loads->GetColumn(2));
-  double fxLo = 0, fxHi = 0;
+  double fxLo = 0, fxHi = 0, mxLo = 0, mxHi = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const LoadSample& sample = h[rows[r]];
     Wrench w;
@@ -558,8 +558,21 @@ void SceneView::Impl::updateChart(const Snapshot& s) {
     mx->SetValue(row, static_cast<float>(w.moment.x()));
     fxLo = std::min(fxLo, w.force.x());
     fxHi = std::max(fxHi, w.force.x());
+    mxLo = std::min(mxLo, w.moment.x());
+    mxHi = std::max(mxHi, w.moment.x());
   }
   if (fxHi - fxLo <= 0) fxHi = fxLo + 1;
+  if (mxHi - mxLo <= 0) mxHi = mxLo + 1;
+  // Both value axes span their data (and zero) with a margin; VTK's automatic range does
+  // not follow data that change after the first render.
+  auto fitAxis = [&](int which, double lo, double hi) {
+    vtkAxis* axis = chart->GetAxis(which);
+    const double pad = 0.08 * (hi - lo);
+    axis->SetBehavior(vtkAxis::FIXED);
+    axis->SetRange(lo - pad, hi + pad);
+  };
+  fitAxis(vtkAxis::LEFT, fxLo, fxHi);
+  fitAxis(vtkAxis::RIGHT, mxLo, mxHi);
   loads->Modified();
   fxPlot->SetVisible(rows.size() >= 2);
   mxPlot->SetVisible(rows.size() >= 2);

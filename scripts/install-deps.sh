@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libvtk9-dev libosmesa6-dev libglfw3-dev libimgui-dev
   xvfb xauth xdotool imagemagick ffmpeg
+  lammps lammps-examples openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

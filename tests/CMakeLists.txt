@@ -11,3 +11,7 @@ gtest_discover_tests(propice_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 if(TARGET propice_render AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
+
+if(TARGET propice-gui AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()

@@ -26,7 +26,9 @@ void onGlfwError(int code, const char* description) {
   lastGlfwError() = "GLFW error " + std::to_string(code) + ": " + description;
 }
 
-GlfwWindow& self(GLFWwindow* w) { return *static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w)); }
+GlfwWindow& self(GLFWwindow* w) {
+  return *static_cast<GlfwWindow*>(glfwGetWindowUserPointer(w));
+}
 
 void keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action, int mods) {
   self(w).onKey(key, action, mods);
@@ -34,14 +36,18 @@ void keyCallback(GLFWwindow* w, int key, int /*scancode*/, int action, int mods)
 void mouseButtonCallback(GLFWwindow* w, int button, int action, int /*mods*/) {
   self(w).onMouseButton(button, action);
 }
-void cursorCallback(GLFWwindow* w, double x, double y) { self(w).onCursor(x, y); }
-void scrollCallback(GLFWwindow* w, double /*dx*/, double dy) { self(w).onScroll(dy); }
+void cursorCallback(GLFWwindow* w, double x, double y) {
+  self(w).onCursor(x, y);
+}
+void scrollCallback(GLFWwindow* w, double /*dx*/, double dy) {
+  self(w).onScroll(dy);
+}
 
 // A readable proportional font when the system has one; ImGui's built-in bitmap font otherwise.
 void loadFont() {
   ImGuiIO& io = ImGui::GetIO();
-  for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                           "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
+  for (const char* path :
+       {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"}) {
     std::error_code ec;
     if (std::filesystem::exists(path, ec)) {
       if (io.Fonts->AddFontFromFileTTF(path, 15.0f)) return;
@@ -90,8 +96,8 @@ GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
   if (!window_) {
     const std::string reason = lastGlfwError();
     glfwTerminate();
-    throw std::runtime_error("cannot create a window with an OpenGL 3.2 core context (" +
-                             reason + ")");
+    throw std::runtime_error("cannot create a window with an OpenGL 3.2 core context (" + reason +
+                             ")");
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(0);  // the viewer paces frames itself; Xvfb has no vertical sync
@@ -129,7 +135,9 @@ void GlfwWindow::makeCurrent() {
   if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
 }
 
-void GlfwWindow::resize(int width, int height) { glfwSetWindowSize(window_, width, height); }
+void GlfwWindow::resize(int width, int height) {
+  glfwSetWindowSize(window_, width, height);
+}
 
 int GlfwWindow::framebufferWidth() const {
   int w = 0, h = 0;
@@ -143,12 +151,22 @@ int GlfwWindow::framebufferHeight() const {
   return h;
 }
 
-bool GlfwWindow::shouldClose() const { return glfwWindowShouldClose(window_) != 0; }
-void GlfwWindow::requestClose() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
-void GlfwWindow::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
-double GlfwWindow::time() const { return glfwGetTime(); }
+bool GlfwWindow::shouldClose() const {
+  return glfwWindowShouldClose(window_) != 0;
+}
+void GlfwWindow::requestClose() {
+  glfwSetWindowShouldClose(window_, GLFW_TRUE);
+}
+void GlfwWindow::setTitle(const std::string& title) {
+  glfwSetWindowTitle(window_, title.c_str());
+}
+double GlfwWindow::time() const {
+  return glfwGetTime();
+}
 
-void GlfwWindow::pollEvents() { glfwPollEvents(); }
+void GlfwWindow::pollEvents() {
+  glfwPollEvents();
+}
 
 std::vector<InputEvent> GlfwWindow::takeEvents() {
   std::vector<InputEvent> out;
@@ -224,7 +242,9 @@ void GlfwWindow::endUi() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
-void GlfwWindow::bindScreen() { glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0); }
+void GlfwWindow::bindScreen() {
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+}
 
 void GlfwWindow::clear(const GlRect& rect) {
   BindingGuard guard;
@@ -260,8 +280,7 @@ Image GlfwWindow::readPixels(const GlRect& rect) const {
   image.height = rect.height;
   const std::size_t row = static_cast<std::size_t>(rect.width) * 3;
   std::vector<std::uint8_t> bottomUp(row * static_cast<std::size_t>(rect.height));
-  glReadPixels(rect.x, rect.y, rect.width, rect.height, GL_RGB, GL_UNSIGNED_BYTE,
-               bottomUp.data());
+  glReadPixels(rect.x, rect.y, rect.width, rect.height, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
   glPixelStorei(GL_PACK_ALIGNMENT, alignment);
   image.rgb.resize(bottomUp.size());
   for (int y = 0; y < rect.height; ++y) {
@@ -272,6 +291,8 @@ Image GlfwWindow::readPixels(const GlRect& rect) const {
   return image;
 }
 
-void GlfwWindow::swapBuffers() { glfwSwapBuffers(window_); }
+void GlfwWindow::swapBuffers() {
+  glfwSwapBuffers(window_);
+}
 
 }  // namespace propice::gui

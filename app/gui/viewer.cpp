@@ -34,11 +34,10 @@ namespace propice::gui {
 
 namespace {
 
-constexpr float kPanelWidth = 390;      // left control panel [px]
-constexpr float kStatusHeight = 28;     // status bar [px]
-constexpr float kTeachingHeight = 300;  // teaching panel at the bottom of the column [px]
+constexpr float kPanelWidth = 390;            // left control panel [px]
+constexpr float kStatusHeight = 28;           // status bar [px]
 constexpr double kPublishEvery_s = 1.0 / 30;  // worker -> viewer snapshot cadence (wall)
-constexpr double kRebuildDelay_s = 0.3;  // debounce of parameter edits
+constexpr double kRebuildDelay_s = 0.3;       // debounce of parameter edits
 
 // ---------------------------------------------------------------------------------------------
 // Sessions: one opened scene with its model and worker.
@@ -153,7 +152,9 @@ std::string vector3(const Vec3& v) {
   return "[" + number(v.x()) + "," + number(v.y()) + "," + number(v.z()) + "]";
 }
 
-bool differs(double a, double b) { return std::abs(a - b) > 1e-12 * std::max(1.0, std::abs(b)); }
+bool differs(double a, double b) {
+  return std::abs(a - b) > 1e-12 * std::max(1.0, std::abs(b));
+}
 
 // Overrides for the parameters that differ from the opened scene's.
 std::vector<std::string> overridesFor(const Parameters& p, const Parameters& base,
@@ -313,9 +314,9 @@ struct Viewer::Impl {
   Snapshot current;
   std::uint64_t version = 0;
   bool haveSnapshot = false;
-  bool viewDirty = false;    // SceneView::update needed (new snapshot or options)
-  bool renderDirty = true;   // VTK render needed (update, camera, size)
-  bool freshFrame = false;   // the last render showed a new snapshot (recording)
+  bool viewDirty = false;   // SceneView::update needed (new snapshot or options)
+  bool renderDirty = true;  // VTK render needed (update, camera, size)
+  bool freshFrame = false;  // the last render showed a new snapshot (recording)
   GlRect lastRect;
   std::string lastOverlayStatus;
 
@@ -343,7 +344,7 @@ struct Viewer::Impl {
   bool rollingWindow = true;
   float rollingWindow_s = 0;  // 0: one revolution or a quarter of the run
   bool fixedChartAxis = true;
-  std::string errorMessage;   // shown in the modal dialog
+  std::string errorMessage;  // shown in the modal dialog
   bool openErrorPopup = false;
   bool selectLoadsTab = false;
 
@@ -415,6 +416,7 @@ struct Viewer::Impl {
     parameterError.clear();
     parametersDirty = false;
     install(std::move(r), run);
+    if (run) selectLoadsTab = selectedLoadsOnce = true;
     log("open " + path);
   }
 
@@ -454,9 +456,7 @@ struct Viewer::Impl {
     window.setTitle("propice-gui - " + session->scene.name);
   }
 
-  bool atStart() const {
-    return session && !runRequested && session->worker->stepsDone() == 0;
-  }
+  bool atStart() const { return session && !runRequested && session->worker->stepsDone() == 0; }
 
   // Rebuilds the model for edited parameters off the render thread, debounced.
   void pollParameterBuild(double now) {
@@ -550,8 +550,12 @@ struct Viewer::Impl {
   void handle(const std::vector<InputEvent>& events) {
     for (const InputEvent& e : events) {
       switch (e.kind) {
-        case InputEvent::Kind::Key: key(e); break;
-        case InputEvent::Kind::Drag: drag(e); break;
+        case InputEvent::Kind::Key:
+          key(e);
+          break;
+        case InputEvent::Kind::Drag:
+          drag(e);
+          break;
         case InputEvent::Kind::Scroll:
           if (view) {
             view->dolly(std::pow(1.1, e.scroll));
@@ -564,16 +568,36 @@ struct Viewer::Impl {
 
   void key(const InputEvent& e) {
     switch (e.key) {
-      case ' ': runPause(); break;
-      case 's': stepOnce(e.shift ? 10 : 1); break;
-      case 'r': reset(); break;
-      case 'c': screenshotRequested = true; break;
-      case 'v': toggleRecording(); break;
-      case 't': teaching = !teaching; break;
-      case 'f': frozen = !frozen; renderDirty = true; break;
-      case 'h': showHelp = !showHelp; break;
-      case 27: showHelp = false; break;
-      default: break;
+      case ' ':
+        runPause();
+        break;
+      case 's':
+        stepOnce(e.shift ? 10 : 1);
+        break;
+      case 'r':
+        reset();
+        break;
+      case 'c':
+        screenshotRequested = true;
+        break;
+      case 'v':
+        toggleRecording();
+        break;
+      case 't':
+        teaching = !teaching;
+        break;
+      case 'f':
+        frozen = !frozen;
+        renderDirty = true;
+        break;
+      case 'h':
+        showHelp = !showHelp;
+        break;
+      case 27:
+        showHelp = false;
+        break;
+      default:
+        break;
     }
   }
 
@@ -601,8 +625,8 @@ struct Viewer::Impl {
     const Vec3 forward = (f - p).normalized();
     const Vec3 right = forward.cross(viewUp).normalized();
     const double distance = (f - p).norm();
-    const double worldPerPixel = 2 * distance * std::tan(cam->GetViewAngle() * M_PI / 360) /
-                                 std::max(1, window.height());
+    const double worldPerPixel =
+        2 * distance * std::tan(cam->GetViewAngle() * M_PI / 360) / std::max(1, window.height());
     const Vec3 shift = (-dx_px * right + dy_px * viewUp) * worldPerPixel;
     cam->SetPosition(pos[0] + shift.x(), pos[1] + shift.y(), pos[2] + shift.z());
     cam->SetFocalPoint(focal[0] + shift.x(), focal[1] + shift.y(), focal[2] + shift.z());
@@ -626,11 +650,11 @@ struct Viewer::Impl {
     ImGui::SetNextWindowPos(ImVec2(0, 0));
     ImGui::SetNextWindowSize(ImVec2(kPanelWidth, fh - kStatusHeight));
     ImGui::Begin("propice", nullptr,
-                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar);
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoTitleBar);
     // Controls scroll on their own; the teaching panel keeps the bottom of the column.
     const bool teach = teaching && session;
-    const float teachHeight = teach ? std::min(kTeachingHeight, 0.45f * fh) : 0.0f;
+    const float teachHeight = teach ? teachingHeight(fh) : 0.0f;
     ImGui::BeginChild("controls", ImVec2(0, -teachHeight));
     drawScenePicker();
     ImGui::Separator();
@@ -666,6 +690,20 @@ struct Viewer::Impl {
     ImGui::End();
   }
 
+  // The teaching panel's height for its text, at most 40 % of the window.
+  float teachingHeight(float windowHeight) const {
+    const ImGuiStyle& st = ImGui::GetStyle();
+    const float wrap = kPanelWidth - 4 * st.WindowPadding.x;
+    const std::string& d = session->scene.description;
+    float h = ImGui::CalcTextSize(d.empty() ? "x" : d.c_str(), nullptr, false, wrap).y;
+    const int extraLines = d.find("atch") == std::string::npos ? 8 : 5;
+    h += extraLines * ImGui::GetTextLineHeightWithSpacing() + 2 * st.WindowPadding.y;
+    if (d.find("atch") == std::string::npos) {
+      h += ImGui::CalcTextSize(watchText(session->scene).c_str(), nullptr, false, wrap).y;
+    }
+    return std::clamp(h, 120.0f, 0.4f * windowHeight);
+  }
+
   void drawScenePicker() {
     ImGui::TextUnformatted("Scene");
     const std::string current =
@@ -682,7 +720,8 @@ struct Viewer::Impl {
         }
       }
       ImGui::Separator();
-      if (ImGui::Selectable("rescan the scene folder", false, ImGuiSelectableFlags_DontClosePopups)) {
+      if (ImGui::Selectable("rescan the scene folder", false,
+                            ImGuiSelectableFlags_DontClosePopups)) {
         scanScenes();
       }
       ImGui::EndCombo();
@@ -741,11 +780,13 @@ struct Viewer::Impl {
     const bool editable = atStart();
     ImGui::BeginDisabled(!editable);
     editDouble("dx [mm]", &parameters.dx_mm, 0.1, "%.3f", 0.05, 100);
-    helpMarker("Lattice spacing of the ice particles. Halving dx gives 8x the particles and "
-               "halves the stable time step: 16x the cost.");
+    helpMarker(
+        "Lattice spacing of the ice particles. Halving dx gives 8x the particles and "
+        "halves the stable time step: 16x the cost.");
     editDouble("horizon m = delta/dx", &parameters.horizonFactor, 0.1, "%.3f", 1.0, 6.0);
-    helpMarker("Peridynamic horizon in lattice spacings; 3.015 keeps the third shell of "
-               "neighbours despite round-off.");
+    helpMarker(
+        "Peridynamic horizon in lattice spacings; 3.015 keeps the third shell of "
+        "neighbours despite round-off.");
     editDouble("V_ice [m/s]", &parameters.iceSpeed_mps, 0.05, "%.3f", 0, 1e3);
     helpMarker("Feed speed of the ice block (along the scene's feed direction, -x for milling).");
     if (frame.hasBody) {
@@ -754,8 +795,9 @@ struct Viewer::Impl {
     }
     if (frame.hasDepth) {
       editDouble("depth of cut h [mm]", &parameters.depth_mm, 1, "%.2f", -1e3, 1e3);
-      helpMarker("How far the blade tips reach into the block: tip radius minus the height "
-                 "of the block's lower face (moves ice.center.z).");
+      helpMarker(
+          "How far the blade tips reach into the block: tip radius minus the height "
+          "of the block's lower face (moves ice.center.z).");
     }
     editDouble("dt safety factor", &parameters.safetyFactor, 0.05, "%.2f", 0.05, 1.0);
     helpMarker("dt = factor x the Silling-Askari stable step.");
@@ -847,26 +889,25 @@ struct Viewer::Impl {
     const int shown = static_cast<int>(total - first);
     ImGui::TextDisabled("body 0, total; %d of %zu samples%s", shown, total,
                         rollingWindow ? "" : " (whole history)");
-    const float plotHeight =
-        std::max(38.0f, (ImGui::GetContentRegionAvail().y - 4.0f) / 6 -
-                            ImGui::GetStyle().ItemSpacing.y);
+    const float plotHeight = std::max(
+        38.0f, (ImGui::GetContentRegionAvail().y - 4.0f) / 6 - ImGui::GetStyle().ItemSpacing.y);
     for (int i = 0; i < 6; ++i) {
-      char overlay[64] = "";
+      char overlay[96] = "";
       float lo = 0, hi2 = 0;
       if (shown > 0) {
         const auto b = loadSeries[i].begin() + static_cast<std::ptrdiff_t>(first);
         const auto [mn, mx] = std::minmax_element(b, loadSeries[i].end());
         lo = std::min(*mn, 0.0f);
         hi2 = std::max(*mx, 0.0f);
-        std::snprintf(overlay, sizeof overlay, "%s  %.4g", names[i], loadSeries[i].back());
+        std::snprintf(overlay, sizeof overlay, "%s  %.3g   [%.3g, %.3g]", names[i],
+                      loadSeries[i].back(), *mn, *mx);
       } else {
         std::snprintf(overlay, sizeof overlay, "%s", names[i]);
       }
       if (hi2 - lo <= 0) hi2 = lo + 1;
       const std::string id = "##load" + std::to_string(i);
-      ImGui::PlotLines(id.c_str(),
-                       shown > 0 ? loadSeries[i].data() + first : nullptr, shown, 0, overlay, lo,
-                       hi2, ImVec2(-1, plotHeight));
+      ImGui::PlotLines(id.c_str(), shown > 0 ? loadSeries[i].data() + first : nullptr, shown, 0,
+                       overlay, lo, hi2, ImVec2(ImGui::GetContentRegionAvail().x, plotHeight));
     }
   }
 
@@ -917,8 +958,9 @@ struct Viewer::Impl {
     }
     ImGui::Separator();
     if (ImGui::Checkbox("Freeze the 3D view", &frozen)) renderDirty = true;
-    helpMarker("Stops drawing the 3D view; the worker then has the CPU to itself (compare "
-               "its steps/s with the batch tool's).");
+    helpMarker(
+        "Stops drawing the 3D view; the worker then has the CPU to itself (compare "
+        "its steps/s with the batch tool's).");
     ImGui::Checkbox("Teaching panel", &teaching);
   }
 
@@ -935,7 +977,8 @@ struct Viewer::Impl {
                          recordedFrames, recordDir.c_str());
     }
     ImGui::TextDisabled("Frames are the 3D view, one PNG per new simulation state.");
-    if (!outputError.empty()) ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", outputError.c_str());
+    if (!outputError.empty())
+      ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", outputError.c_str());
   }
 
   void drawTeaching() {
@@ -953,14 +996,18 @@ struct Viewer::Impl {
     }
     ImGui::PopTextWrapPos();
     ImGui::TextColored(ImVec4(0.6f, 0.8f, 1, 1), "Colours");
-    swatch(kIntactIceColor);
-    ImGui::Text("intact ice (damage < %.2f)", viewOptions.damageThreshold);
-    viridisBar(84);
-    ImGui::TextUnformatted("damage, low to 1 (viridis)");
-    swatch(kDetachedColor);
+    const float column = ImGui::GetContentRegionAvail().x / 2;
+    const float x0 = ImGui::GetCursorPosX();
+    swatch(kIntactIceColor, 22);
+    ImGui::Text("intact (< %.2f)", viewOptions.damageThreshold);
+    ImGui::SameLine(x0 + column);
+    viridisBar(60);
+    ImGui::TextUnformatted("damage to 1");
+    swatch(kDetachedColor, 22);
     ImGui::TextUnformatted("detached fragments");
-    swatch(kBodyColor);
-    ImGui::TextUnformatted("rigid body (propeller, indenter)");
+    ImGui::SameLine(x0 + column);
+    swatch(kBodyColor, 22);
+    ImGui::TextUnformatted("rigid body");
   }
 
   static std::string watchText(const Scene& s) {
@@ -992,14 +1039,13 @@ struct Viewer::Impl {
       const double sps = session->worker->stepsPerSecond();
       const std::string steps =
           std::to_string(current.step) + " / " + std::to_string(session->model->time.steps);
-      ImGui::Text("%s   t = %s   step %s   %s steps/s   %s bond updates/s   %.0f fps (3D %.0f/s)"
-                  "   %s of %s particles drawn%s",
-                  stateName(), siTime(current.time_s).c_str(), steps.c_str(), count(sps).c_str(),
-                  count(sps * static_cast<double>(session->cost.bonds)).c_str(), uiFps,
-                  sceneRate.rate(),
-                  count(static_cast<double>(view ? view->visibleParticleCount() : 0)).c_str(),
-                  count(static_cast<double>(current.particleCount())).c_str(),
-                  recording ? "   REC" : "");
+      ImGui::Text(
+          "%s   t = %s   step %s   %s steps/s   %s bond updates/s   %.0f fps (3D %.0f/s)"
+          "   %s of %s particles drawn%s",
+          stateName(), siTime(current.time_s).c_str(), steps.c_str(), count(sps).c_str(),
+          count(sps * static_cast<double>(session->cost.bonds)).c_str(), uiFps, sceneRate.rate(),
+          count(static_cast<double>(view ? view->visibleParticleCount() : 0)).c_str(),
+          count(static_cast<double>(current.particleCount())).c_str(), recording ? "   REC" : "");
     } else {
       ImGui::Text("no scene open   %.0f fps", uiFps);
     }
@@ -1020,9 +1066,9 @@ struct Viewer::Impl {
                         window.framebufferHeight() / 2.0f);
     ImGui::SetNextWindowPos(center, ImGuiCond_Always, ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowBgAlpha(0.92f);
-    ImGui::Begin("Keyboard and mouse (h closes)", &showHelp,
-                 ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
-                     ImGuiWindowFlags_NoCollapse);
+    ImGui::Begin(
+        "Keyboard and mouse (h closes)", &showHelp,
+        ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
       for (const auto& k : kShortcuts) {
         ImGui::TableNextRow();
@@ -1050,7 +1096,8 @@ struct Viewer::Impl {
       ImGui::TextUnformatted(errorMessage.c_str());
       ImGui::PopTextWrapPos();
       ImGui::Spacing();
-      if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
+      if (ImGui::Button("OK", ImVec2(120, 0)) ||
+          ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter))) {
         ImGui::CloseCurrentPopup();
       }
       ImGui::EndPopup();
@@ -1134,7 +1181,8 @@ struct Viewer::Impl {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%06ld.png", recordedFrames);
       try {
-        writePng(window.readPixels(sceneRect()), (std::filesystem::path(recordDir) / name).string());
+        writePng(window.readPixels(sceneRect()),
+                 (std::filesystem::path(recordDir) / name).string());
         ++recordedFrames;
       } catch (const std::exception& e) {
         outputError = e.what();
@@ -1240,9 +1288,8 @@ int Viewer::run() {
             "\"worker_bond_updates_per_s\": %.4g, \"omp_threads\": %d, "
             "\"mean_update_ms\": %.2f, \"mean_render_ms\": %.2f}\n",
             m.session->scene.name.c_str(), m.session->cost.particles, m.session->cost.bonds,
-            m.view ? m.view->visibleParticleCount() : std::size_t{0},
-            m.window.framebufferWidth(), m.window.framebufferHeight(),
-            m.frozen ? "true" : "false", seconds,
+            m.view ? m.view->visibleParticleCount() : std::size_t{0}, m.window.framebufferWidth(),
+            m.window.framebufferHeight(), m.frozen ? "true" : "false", seconds,
             m.frames - benchFrames, static_cast<double>(m.frames - benchFrames) / seconds,
             static_cast<double>(m.sceneRenders - benchRenders) / seconds,
             static_cast<unsigned long long>(steps), stepsPerSecond,

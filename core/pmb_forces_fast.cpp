@@ -1,0 +1,453 @@
+// The fast PMB kernel: the reference kernel's physics (pmb_forces.cpp) with the memory
+// traffic cut down. Per step it
+//   1. packs positions and s0 into 32-byte (double) or 16-byte (float) records, so one
+//      aligned load gives a partner's x, y, z and s0;
+//   2. runs the bond loop with per-class constants (c beta V^2, 1/|xi|, contact distance)
+//      and one sqrt and one division per bond, the bonded short-range force folded into
+//      the same scalar; each thread owns a block of rows balanced by bond count, writes its
+//      own rows directly and the partners past its block into a halo buffer;
+//   3. merges the halos in thread order (deterministic), converts to State::force and sets
+//      s0 = s00 - alpha * s_min from the per-particle minimum stretch kept in the 4th lane;
+//   4. adds the unbonded short-range pairs (damaged particles only) in thread order.
+// sqrt without the errno check (no result changes: a negative argument cannot occur) lets
+// the compiler emit the bare instruction instead of a call guarded by a branch.
+#pragma GCC optimize("no-math-errno")
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/pmb_forces.hpp"
+
+namespace propice {
+
+namespace {
+
+template <class T>
+struct alignas(4 * sizeof(T)) Packed4 {
+  T v[4];
+};
+
+// Per bond-length class constants, in the kernel's precision.
+template <class T>
+struct ClassConstants {
+  T r0;       // |xi| [m]
+  T inverse;  // 1 / |xi|
+  T cbv2;     // c beta V^2 [N/m]
+  T energy;   // 0.5 c |xi| beta V^2 [J] (times s^2)
+  T contact;  // short-range distance min(0.9 |xi|, 1.35 dx) [m]
+  T padding[3];
+};
+
+template <class T>
+struct Buffers {
+  std::vector<Packed4<T>> position;           // x - origin, y, z, s0
+  std::vector<Packed4<T>> accumulator;        // fx, fy, fz, s_min over intact bonds
+  std::vector<std::vector<Packed4<T>>> halo;  // per thread: rows [rowEnd, haloEnd)
+  std::vector<ClassConstants<T>> classes;
+};
+
+// Cells of a uniform grid hashed into about 2N buckets: O(N) to build and to query
+// whatever the spread of the particles (fragments flying apart do not grow it, as they do a
+// dense grid over the bounding box). A bucket may hold other cells' particles: callers check
+// the distance, and the 27 cells around a point are visited by distinct bucket.
+class HashGrid {
+ public:
+  void build(const std::vector<Vec3>& points, double cellSize) {
+    inverse_ = 1.0 / cellSize;
+    std::size_t buckets = 64;
+    while (buckets < 2 * points.size()) buckets *= 2;
+    mask_ = buckets - 1;
+    start_.assign(buckets + 1, 0);
+    key_.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      key_[i] = static_cast<std::uint32_t>(bucket(cellOf(points[i])));
+      ++start_[key_[i] + 1];
+    }
+    for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
+    fill_.assign(start_.begin(), start_.end() - 1);
+    items_.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      items_[fill_[key_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+
+  template <class Visit>
+  void forEachNear(const Vec3& p, Visit&& visit) const {
+    const Eigen::Vector3i c = cellOf(p);
+    std::size_t seen[27];
+    int count = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t b = bucket(c + Eigen::Vector3i(dx, dy, dz));
+          if (std::find(seen, seen + count, b) != seen + count) continue;
+          seen[count++] = b;
+          for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) visit(items_[k]);
+        }
+  }
+
+ private:
+  Eigen::Vector3i cellOf(const Vec3& p) const {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inverse_)),
+                           static_cast<int>(std::floor(p.y() * inverse_)),
+                           static_cast<int>(std::floor(p.z() * inverse_)));
+  }
+  std::size_t bucket(const Eigen::Vector3i& c) const {
+    const std::uint64_t h =
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x())) * 73856093u ^
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y())) * 19349663u ^
+        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z())) * 83492791u;
+    return static_cast<std::size_t>((h ^ (h >> 17)) & mask_);
+  }
+
+  double inverse_ = 1;
+  std::size_t mask_ = 0;
+  std::vector<std::uint32_t> start_, fill_, key_, items_;
+};
+
+struct ThreadLists {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;  // (i, j) broken this step
+  std::vector<std::pair<std::uint32_t, Vec3>> push;             // unbonded short-range forces
+};
+
+}  // namespace
+
+struct FastKernelScratch::Data {
+  const Model* model = nullptr;
+  std::size_t bonds = 0;
+  const std::uint32_t* partnerData = nullptr;
+  double micromodulus = 0, volume = 0, horizon = 0;
+  int threads = 0;
+  Precision precision = Precision::Double;
+  std::vector<std::uint32_t> rowBegin;  // threads + 1 row boundaries, balanced by bonds
+  std::vector<std::uint32_t> haloEnd;   // per thread: one past the largest partner
+  Vec3 origin = Vec3::Zero();           // float positions are relative to this point
+  Buffers<double> d;
+  Buffers<float> f;
+  std::vector<ThreadLists> lists;
+  HashGrid cells;
+};
+
+FastKernelScratch::FastKernelScratch() = default;
+FastKernelScratch::~FastKernelScratch() = default;
+FastKernelScratch::FastKernelScratch(const FastKernelScratch&) {}
+FastKernelScratch& FastKernelScratch::operator=(const FastKernelScratch& other) {
+  if (this != &other) data.reset();
+  return *this;
+}
+FastKernelScratch::FastKernelScratch(FastKernelScratch&&) noexcept = default;
+FastKernelScratch& FastKernelScratch::operator=(FastKernelScratch&&) noexcept = default;
+
+namespace {
+
+constexpr double kNearZero = 2.2204e-16;  // LAMMPS NEAR_ZERO
+
+template <class T>
+Buffers<T>& buffersOf(FastKernelScratch::Data& s);
+template <>
+Buffers<double>& buffersOf<double>(FastKernelScratch::Data& s) {
+  return s.d;
+}
+template <>
+Buffers<float>& buffersOf<float>(FastKernelScratch::Data& s) {
+  return s.f;
+}
+
+template <class T>
+void allocate(const Model& model, FastKernelScratch::Data& s) {
+  Buffers<T>& b = buffersOf<T>(s);
+  const std::size_t n = model.particleCount();
+  b.position.assign(n, {});
+  b.accumulator.assign(n, {});
+  b.halo.resize(static_cast<std::size_t>(s.threads));
+  for (int t = 0; t < s.threads; ++t) {
+    b.halo[static_cast<std::size_t>(t)].assign(s.haloEnd[t] - s.rowBegin[t + 1], {});
+  }
+  const PmbMaterial& mat = model.material;
+  const BondList& bonds = model.bonds;
+  b.classes.clear();
+  for (std::size_t c = 0; c < bonds.classLength.size(); ++c) {
+    const double r0 = bonds.classLength[c];
+    const double beta = bonds.classFactor[c];
+    ClassConstants<T> k{};
+    k.r0 = static_cast<T>(r0);
+    k.inverse = static_cast<T>(1.0 / r0);
+    k.cbv2 = static_cast<T>(mat.micromodulus * beta * mat.volume * mat.volume);
+    k.energy = static_cast<T>(0.5 * mat.micromodulus * r0 * beta * mat.volume * mat.volume);
+    k.contact = static_cast<T>(shortRangeDistance(r0, mat.dx));
+    b.classes.push_back(k);
+  }
+}
+
+FastKernelScratch::Data& prepare(const Model& model, State& state, Precision precision,
+                                 int threads) {
+  auto& holder = state.work.fast.data;
+  // Keyed on the model's identity and everything the scratch derives from it, so that a new
+  // model at a recycled address (the GUI rebuilding one) never reuses stale constants.
+  if (holder && holder->model == &model && holder->bonds == model.bonds.size() &&
+      holder->partnerData == model.bonds.partner.data() && holder->threads == threads &&
+      holder->precision == precision && holder->micromodulus == model.material.micromodulus &&
+      holder->volume == model.material.volume && holder->horizon == model.material.horizon) {
+    return *holder;
+  }
+  holder = std::make_unique<FastKernelScratch::Data>();
+  FastKernelScratch::Data& s = *holder;
+  s.model = &model;
+  s.bonds = model.bonds.size();
+  s.partnerData = model.bonds.partner.data();
+  s.micromodulus = model.material.micromodulus;
+  s.volume = model.material.volume;
+  s.horizon = model.material.horizon;
+  s.threads = threads;
+  s.precision = precision;
+  const BondList& bonds = model.bonds;
+  const std::size_t n = model.particleCount();
+  // Rows split so that each thread gets about the same number of bonds.
+  s.rowBegin.assign(static_cast<std::size_t>(threads) + 1, 0);
+  for (int t = 1; t < threads; ++t) {
+    const double target = static_cast<double>(bonds.size()) * t / threads;
+    const auto it = std::lower_bound(bonds.offset.begin(), bonds.offset.end(),
+                                     static_cast<std::uint32_t>(target));
+    s.rowBegin[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(
+        std::min<std::size_t>(static_cast<std::size_t>(it - bonds.offset.begin()), n));
+  }
+  s.rowBegin[static_cast<std::size_t>(threads)] = static_cast<std::uint32_t>(n);
+  for (int t = 1; t <= threads; ++t) {
+    s.rowBegin[t] = std::max(s.rowBegin[t], s.rowBegin[t - 1]);
+  }
+  s.haloEnd.assign(static_cast<std::size_t>(threads), 0);
+  for (int t = 0; t < threads; ++t) {
+    std::uint32_t end = s.rowBegin[t + 1];
+    for (std::uint32_t i = s.rowBegin[t]; i < s.rowBegin[t + 1]; ++i) {
+      if (bonds.offset[i + 1] > bonds.offset[i]) {
+        end = std::max(end, bonds.partner[bonds.offset[i + 1] - 1] + 1);
+      }
+    }
+    s.haloEnd[t] = end;
+  }
+  if (n > 0) {
+    Vec3 lo = model.reference[0], hi = model.reference[0];
+    for (const Vec3& p : model.reference) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    s.origin = 0.5 * (lo + hi);
+  }
+  if (precision == Precision::Float) {
+    allocate<float>(model, s);
+  } else {
+    allocate<double>(model, s);
+  }
+  s.lists.assign(static_cast<std::size_t>(threads), {});
+  return s;
+}
+
+struct Totals {
+  double elastic = 0;
+  double repulsion = 0;
+};
+
+// The bond loop of one thread over rows [begin, end). Partners j < end are written to
+// `acc` directly (this thread owns those rows), the rest to `halo` (index j - end).
+template <class T>
+void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>* acc,
+              Packed4<T>* halo, std::uint32_t begin, std::uint32_t end, bool shortRange,
+              bool trackFloor, ThreadLists& lists, Totals& totals) {
+  const BondList& bonds = model.bonds;
+  const std::uint32_t* offset = bonds.offset.data();
+  const std::uint32_t* partner = bonds.partner.data();
+  const std::uint8_t* lengthClass = bonds.lengthClass.data();
+  std::uint8_t* broken = state.broken.data();
+  const Packed4<T>* pos = b.position.data();
+  const ClassConstants<T>* classes = b.classes.data();
+  const PmbMaterial& mat = model.material;
+  const T srStiffness =
+      static_cast<T>(15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon);  // [N/m^2]
+  const T nearZero = static_cast<T>(kNearZero);
+  double elastic = 0, repulsion = 0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const Packed4<T> pi = pos[i];
+    T fx = 0, fy = 0, fz = 0;
+    T sMin = std::numeric_limits<T>::infinity();
+    T rowElastic = 0;
+    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      const Packed4<T>& pj = pos[j];
+      const T dx = pj.v[0] - pi.v[0];
+      const T dy = pj.v[1] - pi.v[1];
+      const T dz = pj.v[2] - pi.v[2];
+      const T r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const ClassConstants<T>& c = classes[lengthClass[k]];
+      T scale = 0;  // force on i = scale * (x_j - x_i) * r
+      T sBond = std::numeric_limits<T>::infinity();
+      if (!broken[k]) {
+        T dr = r - c.r0;
+        if (std::abs(dr) < nearZero) dr = 0;
+        const T s = dr * c.inverse;
+        scale = c.cbv2 * s;
+        rowElastic += c.energy * s * s;
+        sBond = s;
+        // LAMMPS: the bond breaks after this step's force, against s0 of the last step.
+        if (s > std::min(pi.v[3], pj.v[3])) {
+          broken[k] = 1;
+          lists.broken.emplace_back(i, j);
+        }
+        sMin = std::min(sMin, s);
+      }
+      if (shortRange && r < c.contact) {
+        const T gap = c.contact - r;
+        scale -= srStiffness * gap;
+        repulsion += 0.5 * static_cast<double>(srStiffness) * gap * gap;
+      }
+      Packed4<T>& target = j < end ? acc[j] : halo[j - end];
+      if (trackFloor) target.v[3] = std::min(target.v[3], sBond);
+      if (scale == 0 || !(r > 0)) continue;
+      const T q = scale / r;
+      const T gx = q * dx, gy = q * dy, gz = q * dz;
+      fx += gx;
+      fy += gy;
+      fz += gz;
+      target.v[0] -= gx;
+      target.v[1] -= gy;
+      target.v[2] -= gz;
+    }
+    // Row i's own bonds come after the contributions of earlier rows, as in the reference.
+    Packed4<T>& mine = acc[i];
+    mine.v[0] += fx;
+    mine.v[1] += fy;
+    mine.v[2] += fz;
+    mine.v[3] = std::min(mine.v[3], sMin);
+    elastic += static_cast<double>(rowElastic);
+  }
+  totals.elastic += elastic;
+  totals.repulsion += repulsion;
+}
+
+template <class T>
+Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
+  Buffers<T>& b = buffersOf<T>(s);
+  const PmbMaterial& mat = model.material;
+  const std::size_t n = model.particleCount();
+  const bool shortRange = model.scene.ice.shortRange;
+  const double alpha = mat.alpha;
+  const double s00 = mat.criticalStretch;
+  const bool trackFloor = alpha > 0;
+  const Vec3 origin = std::is_same_v<T, float> ? s.origin : Vec3::Zero();
+  const T infinity = std::numeric_limits<T>::infinity();
+  const double horizon2 = mat.horizon * mat.horizon;
+  const double srStiffness = 15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon;
+
+  // Unbonded pairs can only come close where bonds have broken.
+  std::vector<std::uint32_t>& damaged = state.work.damaged;
+  damaged.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (state.brokenCount[i] > 0) damaged.push_back(static_cast<std::uint32_t>(i));
+  }
+  const bool searchUnbonded = shortRange && !damaged.empty();
+  if (searchUnbonded) s.cells.build(state.position, 1.35 * mat.dx);
+
+  double elastic = 0, repulsion = 0;
+#pragma omp parallel num_threads(s.threads) reduction(+ : elastic, repulsion)
+  {
+    const int t = omp_get_thread_num();
+    const std::uint32_t begin = s.rowBegin[t], end = s.rowBegin[t + 1];
+    ThreadLists& lists = s.lists[static_cast<std::size_t>(t)];
+    lists.broken.clear();
+    lists.push.clear();
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const Vec3 p = state.position[i] - origin;
+      b.position[i] = {{static_cast<T>(p.x()), static_cast<T>(p.y()), static_cast<T>(p.z()),
+                        static_cast<T>(state.stretchLimit[i])}};
+      b.accumulator[i] = {{0, 0, 0, infinity}};
+    }
+    std::vector<Packed4<T>>& halo = b.halo[static_cast<std::size_t>(t)];
+    std::fill(halo.begin(), halo.end(), Packed4<T>{{0, 0, 0, infinity}});
+#pragma omp barrier
+    Totals totals;
+    bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange,
+                trackFloor, lists, totals);
+    elastic += totals.elastic;
+    repulsion += totals.repulsion;
+#pragma omp barrier
+    // Each thread adds the lower threads' halos into its own rows, in thread order.
+    for (int u = 0; u < t; ++u) {
+      const std::uint32_t hb = s.rowBegin[u + 1], he = s.haloEnd[u];
+      const std::uint32_t lo = std::max(hb, begin), hi = std::min(he, end);
+      const Packed4<T>* h = b.halo[static_cast<std::size_t>(u)].data();
+      for (std::uint32_t i = lo; i < hi; ++i) {
+        Packed4<T>& a = b.accumulator[i];
+        const Packed4<T>& g = h[i - hb];
+        a.v[0] += g.v[0];
+        a.v[1] += g.v[1];
+        a.v[2] += g.v[2];
+        a.v[3] = std::min(a.v[3], g.v[3]);
+      }
+    }
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const Packed4<T>& a = b.accumulator[i];
+      state.force[i] = Vec3(a.v[0], a.v[1], a.v[2]);
+      // Particles with no intact bond keep their last limit.
+      if (trackFloor && a.v[3] < infinity) {
+        state.stretchLimit[i] = s00 - alpha * static_cast<double>(a.v[3]);
+      }
+    }
+
+    if (searchUnbonded) {
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < damaged.size(); ++k) {
+        const std::uint32_t i = damaged[k];
+        const Vec3 xi = state.position[i];
+        s.cells.forEachNear(xi, [&](std::uint32_t j) {
+          if (j == i) return;
+          // A pair of two damaged particles is taken once, from its lower index.
+          if (state.brokenCount[j] > 0 && j < i) return;
+          const Vec3 xi0 = model.reference[j] - model.reference[i];
+          const double r02 = xi0.squaredNorm();
+          if (r02 <= horizon2) return;  // bonded: handled in the bond loop
+          const Vec3 d = state.position[j] - xi;
+          const double r = d.norm();
+          const double contact = shortRangeDistance(std::sqrt(r02), mat.dx);
+          if (r < contact && r > 0) {
+            const Vec3 push = (srStiffness * (contact - r) / r) * d;  // on j, away from i
+            lists.push.emplace_back(i, -push);
+            lists.push.emplace_back(j, push);
+            repulsion += 0.5 * srStiffness * (contact - r) * (contact - r);
+          }
+        });
+      }
+    }
+  }
+
+  for (const ThreadLists& lists : s.lists) {
+    for (const auto& [i, f] : lists.push) state.force[i] += f;
+  }
+  for (const ThreadLists& lists : s.lists) {
+    for (const auto& [i, j] : lists.broken) {
+      ++state.brokenCount[i];
+      ++state.brokenCount[j];
+      ++state.brokenBonds;
+    }
+  }
+  state.elasticEnergy = elastic;
+  state.shortRangeEnergy = repulsion;
+
+  Vec3 heldForce = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (model.held[i]) heldForce += state.force[i];
+  }
+  return heldForce;
+}
+
+}  // namespace
+
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision) {
+  const int threads = std::max(1, omp_get_max_threads());
+  FastKernelScratch::Data& s = prepare(model, state, precision, threads);
+  if (precision == Precision::Float) return run<float>(model, state, s);
+  return run<double>(model, state, s);
+}
+
+}  // namespace propice

@@ -1,0 +1,115 @@
+// The fast PMB kernel against the plain reference kernel on a randomly deformed lattice:
+// forces, broken bonds, s0 updates and energies equal to round-off in double, and within a
+// stated tolerance in float.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/pmb_forces.hpp"
+#include "test_support.hpp"
+
+using namespace propice;
+
+namespace {
+
+// A LAMMPS-material block with alpha > 0, short-range forces and the partial-volume taper,
+// so every branch of the kernel is used.
+const char* kBlock = R"(
+[ice]
+size = [0.008, 0.006, 0.005]
+dx = 0.0005
+horizon_factor = 3.0002
+density = 2200
+micromodulus = 1.6863e22
+critical_stretch = 0.0005
+alpha = 0.25
+partial_volume = "lammps"
+short_range = true
+[time]
+dt = 1e-7
+steps = 1
+)";
+
+// Random displacements of `amplitude` dx, plus a few particles pushed hard into a neighbour
+// so that bonded and unbonded short-range forces act.
+void deform(const Model& model, State& state, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, amplitude * model.material.dx);
+  for (Vec3& p : state.position) p += Vec3(g(rng), g(rng), g(rng));
+  for (std::size_t i = 0; i + 1 < state.position.size(); i += 97) {
+    state.position[i] = 0.5 * (state.position[i] + state.position[i + 1]);
+  }
+}
+
+double maxNorm(const std::vector<Vec3>& v) {
+  double m = 0;
+  for (const Vec3& x : v) m = std::max(m, x.norm());
+  return m;
+}
+
+}  // namespace
+
+TEST(PmbFast, DoubleKernelEqualsReferenceToRoundOff) {
+  const auto model = test::modelFromToml(kBlock);
+  ASSERT_GT(model->particleCount(), 1000u);
+  State fast = makeInitialState(*model);
+  // Stretches up to several s0: many bonds break, and s0 moves (alpha rule).
+  deform(*model, fast, 2e-3, 7);
+  State reference = fast;
+  // Three evaluations at successively deformed states: broken flags and s0 carry over.
+  for (int round = 0; round < 3; ++round) {
+    computeForcesFast(*model, fast, Precision::Double);
+    computeForcesReference(*model, reference);
+    const double scale = maxNorm(reference.force);
+    ASSERT_GT(scale, 0);
+    for (std::size_t i = 0; i < model->particleCount(); ++i) {
+      ASSERT_LE((fast.force[i] - reference.force[i]).norm(), 1e-12 * scale) << "particle " << i;
+      ASSERT_NEAR(fast.stretchLimit[i], reference.stretchLimit[i], 1e-15) << "particle " << i;
+      ASSERT_EQ(fast.brokenCount[i], reference.brokenCount[i]) << "particle " << i;
+    }
+    EXPECT_EQ(fast.broken, reference.broken);
+    EXPECT_EQ(fast.brokenBonds, reference.brokenBonds);
+    EXPECT_NEAR(fast.elasticEnergy, reference.elasticEnergy, 1e-11 * reference.elasticEnergy);
+    EXPECT_NEAR(fast.shortRangeEnergy, reference.shortRangeEnergy,
+                1e-11 * reference.shortRangeEnergy + 1e-300);
+    if (round == 0) {
+      EXPECT_GT(reference.brokenBonds, 0u);
+      EXPECT_GT(reference.shortRangeEnergy, 0);
+    }
+    deform(*model, fast, 5e-4, 11 + round);
+    reference.position = fast.position;
+  }
+}
+
+TEST(PmbFast, FloatKernelIsCloseToDouble) {
+  // Small deformations (no breaking): the float kernel's force error relative to the
+  // largest force is what the speed-vs-accuracy study reports.
+  const auto model = test::modelFromToml(kBlock);
+  State fast = makeInitialState(*model);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 1e-5 * model->material.dx);
+  for (Vec3& p : fast.position) p += Vec3(g(rng), g(rng), g(rng));
+  State reference = fast;
+  computeForcesFast(*model, fast, Precision::Float);
+  computeForcesReference(*model, reference);
+  const double scale = maxNorm(reference.force);
+  double worst = 0;
+  for (std::size_t i = 0; i < model->particleCount(); ++i) {
+    worst = std::max(worst, (fast.force[i] - reference.force[i]).norm());
+  }
+  EXPECT_LT(worst, 5e-2 * scale);
+  EXPECT_EQ(fast.brokenBonds, reference.brokenBonds);
+  std::printf("float kernel: max |dF| / max |F| = %.2e at strain ~1e-5\n", worst / scale);
+}
+
+TEST(PmbFast, ScratchIsNotSharedByCopies) {
+  const auto model = test::modelFromToml(kBlock);
+  State a = makeInitialState(*model);
+  ASSERT_TRUE(a.work.fast.data);
+  State b = a;
+  EXPECT_FALSE(b.work.fast.data);
+  deform(*model, b, 1e-4, 5);
+  computeForces(*model, b);
+  EXPECT_TRUE(b.work.fast.data);
+  EXPECT_NE(a.work.fast.data.get(), b.work.fast.data.get());
+}

@@ -1,0 +1,84 @@
+// Study object: variant expansion, short keys, error against the finest variant, Pareto front.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "core/study.hpp"
+
+using namespace propice;
+
+TEST(Study, AxesExpandToTheCartesianProductLastAxisFastest) {
+  const std::vector<StudyAxis> axes = {parseStudyAxis("dx=4e-3,3e-3"), parseStudyAxis("m=2,3,4")};
+  EXPECT_EQ(axes[0].key, "ice.dx");
+  EXPECT_EQ(axes[1].key, "ice.horizon_factor");
+  EXPECT_EQ(parseStudyAxis("precision=float,double").key, "precision");
+  EXPECT_EQ(parseStudyAxis("body.0.contact=continuous").key, "body.0.contact");
+  const auto variants = expandVariants(axes);
+  ASSERT_EQ(variants.size(), 6u);
+  EXPECT_EQ(variants[0].label(), "dx=4e-3 m=2");
+  EXPECT_EQ(variants[1].label(), "dx=4e-3 m=3");
+  EXPECT_EQ(variants[5].label(), "dx=3e-3 m=4");
+  EXPECT_EQ(variants[5].overrides(),
+            (std::vector<std::string>{"ice.dx=3e-3", "ice.horizon_factor=4"}));
+  EXPECT_DOUBLE_EQ(*variants[2].number("ice.horizon_factor"), 4.0);
+  EXPECT_FALSE(variants[2].number("time.dt").has_value());
+  EXPECT_EQ(expandVariants({}).size(), 1u);
+  EXPECT_THROW(parseStudyAxis("dx"), InputError);
+  EXPECT_THROW(parseStudyAxis("dx=1,,2"), InputError);
+}
+
+TEST(Study, ParetoFrontOnAHandMadeSet) {
+  // (cost, error): C is dominated by B; E ties B's cost with a larger error; D is the
+  // most expensive but the most accurate; A the cheapest.
+  const std::vector<double> cost = {1, 2, 3, 10, 2};
+  const std::vector<double> error = {0.5, 0.2, 0.3, 0.01, 0.25};
+  const std::vector<bool> front = paretoFront(cost, error);
+  EXPECT_EQ(front, (std::vector<bool>{true, true, false, true, false}));
+  // Identical points do not dominate each other.
+  EXPECT_EQ(paretoFront({1, 1}, {0.1, 0.1}), (std::vector<bool>{true, true}));
+}
+
+namespace {
+VariantResult made(double dx, double m, double wall, std::vector<double> metrics) {
+  VariantResult r;
+  r.dx_m = dx;
+  r.horizonFactor = m;
+  r.wall_s = wall;
+  r.bondUpdates = wall * 1e8;
+  r.metrics = std::move(metrics);
+  return r;
+}
+}  // namespace
+
+TEST(Study, ErrorsAgainstTheFinestVariant) {
+  std::vector<VariantResult> rs = {made(4e-3, 3, 1, {110, -50}), made(2e-3, 2, 5, {104, -48}),
+                                   made(2e-3, 4, 9, {100, -40}), made(3e-3, 4, 3, {90, -41})};
+  rs.push_back(made(1e-3, 4, 50, {0, 0}));
+  rs.back().failure = "did not run";  // never the reference
+  EXPECT_EQ(finestVariant(rs), 2u);   // smallest dx, then the largest m
+  const std::vector<std::string> names = {"Mx", "Fx"};
+  const std::string ref = evaluateStudy(rs, names);
+  EXPECT_NE(ref.find("finest"), std::string::npos);
+  EXPECT_TRUE(rs[2].reference);
+  EXPECT_DOUBLE_EQ(rs[2].error, 0.0);
+  EXPECT_NEAR(rs[0].errors[0], 0.10, 1e-12);
+  EXPECT_NEAR(rs[0].errors[1], 0.25, 1e-12);
+  EXPECT_NEAR(rs[0].error, 0.25, 1e-12);  // the largest metric error
+  EXPECT_NEAR(rs[1].error, 0.20, 1e-12);
+  EXPECT_NEAR(rs[3].error, 0.10, 1e-12);
+  // Pareto in (wall, error): 0 (1 s, 0.25), 3 (3 s, 0.10), 2 (9 s, 0); 1 (5 s, 0.2) is
+  // dominated by 3.
+  EXPECT_TRUE(rs[0].pareto);
+  EXPECT_FALSE(rs[1].pareto);
+  EXPECT_TRUE(rs[2].pareto);
+  EXPECT_TRUE(rs[3].pareto);
+  EXPECT_FALSE(rs[4].pareto);
+  EXPECT_TRUE(rs[4].errors.empty());
+
+  // An analytical reference replaces the finest variant; no variant is then "the reference".
+  evaluateStudy(rs, names, {100.0, -40.0});
+  EXPECT_FALSE(rs[2].reference);
+  EXPECT_NEAR(rs[0].error, 0.25, 1e-12);
+  EXPECT_DOUBLE_EQ(relativeError(0.1, 0.0), 0.1);
+}
