@@ -67,7 +67,13 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
         }
         if (!hit.hit) continue;
         const Vec3 worldNormal = after.rotation * hit.normal;
-        const Vec3 placed = after.rotation * (hit.point + offset * hit.normal) + after.translation;
+        // Back to the surface along its normal from the end point (not to the entry point):
+        // the motion along the surface is kept, so position and velocity stay consistent.
+        // Putting the particle back at the entry point instead loses its tangential travel
+        // while its velocity keeps it, which pumps energy into the particle step by step.
+        const double depth = (yNew - hit.point).dot(hit.normal);  // < 0: below the surface
+        const Vec3 onSurface = yNew - depth * hit.normal;
+        const Vec3 placed = after.rotation * (onSurface + offset * hit.normal) + after.translation;
         const Vec3 vBefore = state.velocity[i];
         const Vec3 vAfter = contactVelocity(vBefore, body.velocityAt(placed, t_s + dt_s),
                                             worldNormal, body.spec.friction);

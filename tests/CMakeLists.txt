@@ -15,3 +15,7 @@ endif()
 if(TARGET propice-gui AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/lammps/CMakeLists.txt)
+  add_subdirectory(validation/lammps)
+endif()
