@@ -340,16 +340,25 @@ void stabilityContact(const StabilityArgs& a, OffscreenContext& context) {
   }
   chart.xRange = std::array<double, 2>{xmin * 0.7, xmax * 1.4};
   chart.yRange = std::array<double, 2>{0.5, ymax * 3};
-  for (const ChartSeries& s : chart.series) {
-    if (std::all_of(s.y.begin(), s.y.end(), [](double y) { return y == 0; })) {
-      notes.insert(notes.begin(), s.name + ": 0 at every speed (not drawn on the log axis)");
-    }
-  }
   std::string line;
   for (const std::string& n : notes) line += (line.empty() ? "" : ";  ") + n;
   chart.notes = {line,
                  "counted each step: particles whose path crossed into the body yet end outside "
                  "(tunnelled), plus particles left inside"};
+  for (auto it = chart.series.rbegin(); it != chart.series.rend(); ++it) {
+    const ChartSeries& s = *it;
+    if (std::all_of(s.y.begin(), s.y.end(), [](double y) { return y == 0; })) {
+      chart.notes.insert(chart.notes.begin(),
+                         s.name + ": 0 at every speed (not drawn on the log axis)");
+    } else if (std::any_of(s.y.begin(), s.y.end(), [](double y) { return y == 0; })) {
+      std::string zeros;
+      for (std::size_t i = 0; i < s.y.size(); ++i) {
+        if (s.y[i] == 0) zeros += (zeros.empty() ? "" : ", ") + fmt(s.x[i]);
+      }
+      chart.notes.insert(chart.notes.begin(),
+                         s.name + ": 0 at " + zeros + " m/s (not drawn; the line skips it)");
+    }
+  }
   savePng(drawChart(chart, context), fs::path(a.out) / "stability_contact.png");
 }
 
@@ -365,7 +374,10 @@ void stabilityHorizon(const StabilityArgs& a, OffscreenContext& context) {
     const Scene scene = loadScene(a.scene, overrides);
     const FinishedRun run = runToEnd(scene);
     const Model& model = *run.model;
-    const Snapshot snap = makeSnapshot(model, run.state, {});
+    Snapshot snap = makeSnapshot(model, run.state, {});
+    // The overlay's rate line: the run's mean stepping rate (makeSnapshot has no clock).
+    snap.stats.stepsPerSecond =
+        run.wall_s > 0 ? static_cast<double>(run.state.step) / run.wall_s : 0;
     std::size_t detached = 0;
     for (auto d : snap.detached) detached += d;
     ViewOptions view;

@@ -40,7 +40,8 @@ class CellList {
   long cellCoord(double v) const { return static_cast<long>(std::floor(v * inverseCell_)); }
   std::uint32_t bucketOf(long x, long y, long z) const {
     // Teschner et al. 2003 spatial hash.
-    const auto h = static_cast<std::uint64_t>(x * 73856093L) ^ static_cast<std::uint64_t>(y * 19349663L) ^
+    const auto h = static_cast<std::uint64_t>(x * 73856093L) ^
+                   static_cast<std::uint64_t>(y * 19349663L) ^
                    static_cast<std::uint64_t>(z * 83492791L);
     return static_cast<std::uint32_t>(h & mask_);
   }

@@ -42,6 +42,7 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
     const BodyPose after = body.poseAt(t_s + dt_s);
     const bool continuous = body.spec.detection == ContactDetection::Continuous;
     const double reach = body.boundingRadius;
+    const bool culled = body.spec.groupCulling && !body.groupSpheres.empty();
     const int threads = omp_get_max_threads();
     std::vector<std::vector<ContactEvent>> events(static_cast<std::size_t>(threads));
     std::size_t candidates = 0;
@@ -61,19 +62,30 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
         SegmentHit hit;
         if (continuous) {
           const Vec3 yOld = before.rotation.transpose() * (xOld - before.translation);
+          // Per-group culling: a segment that reaches no group's sphere crosses no panel.
+          if (culled && !body.segmentNearGroups(yOld, yNew, 0)) continue;
           hit = body.grid.firstEntry(yOld, yNew);
-        } else if (body.grid.inside(yNew)) {
-          hit = body.grid.nearestSurface(yNew);
+        } else {
+          // A point inside a closed group lies inside that group's sphere.
+          if (culled && !body.segmentNearGroups(yNew, yNew, 0)) continue;
+          if (body.grid.inside(yNew)) hit = body.grid.nearestSurface(yNew);
         }
         if (!hit.hit) continue;
-        const Vec3 worldNormal = after.rotation * hit.normal;
         // Back to the surface along its normal from the end point (not to the entry point):
         // the motion along the surface is kept, so position and velocity stay consistent.
         // Putting the particle back at the entry point instead loses its tangential travel
         // while its velocity keeps it, which pumps energy into the particle step by step.
         const double depth = (yNew - hit.point).dot(hit.normal);  // < 0: below the surface
-        const Vec3 onSurface = yNew - depth * hit.normal;
-        const Vec3 placed = after.rotation * (onSurface + offset * hit.normal) + after.translation;
+        Vec3 onSurface = yNew - depth * hit.normal + offset * hit.normal;
+        // On a concave part of the surface (the cambered face) the crossed panel's plane can
+        // run through the body elsewhere; then the nearest surface point is the place (rare,
+        // and a brute-force search over the panels).
+        if (continuous && body.grid.inside(onSurface)) {
+          hit = body.grid.nearestSurface(yNew);
+          onSurface = hit.point + offset * hit.normal;
+        }
+        const Vec3 worldNormal = after.rotation * hit.normal;
+        const Vec3 placed = after.rotation * onSurface + after.translation;
         const Vec3 vBefore = state.velocity[i];
         const Vec3 vAfter = contactVelocity(vBefore, body.velocityAt(placed, t_s + dt_s),
                                             worldNormal, body.spec.friction);

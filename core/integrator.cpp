@@ -54,6 +54,7 @@ StepStats step(const Model& model, State& state) {
   evaluateForces(model, state);
   halfKick(model, state, 0.5 * dt);
   stats.sampled = state.loads.sampleIfDue(state.time, model.bodies);
+  if (stats.sampled) state.activeHistory.emplace_back(state.time, state.activeFraction);
   return stats;
 }
 

@@ -14,7 +14,11 @@ bool insideRegion(const IceSpec& ice, const Vec3& p, double tol) {
   }
   const int a = ice.cylinderAxis, b = (a + 1) % 3, c = (a + 2) % 3;
   const double radius = half[b];
-  return std::abs(d[a]) <= half[a] + tol && std::sqrt(d[b] * d[b] + d[c] * d[c]) <= radius + tol;
+  // The radial test is LAMMPS's (region cylinder: sqrt(d1^2 + d2^2) <= R, no tolerance) in
+  // the LAMMPS-compatible lattice, so points on the circle fall the same way as there.
+  const double radialTol = ice.latticeAtOrigin ? 0.0 : tol;
+  return std::abs(d[a]) <= half[a] + tol &&
+         std::sqrt(d[b] * d[b] + d[c] * d[c]) <= radius + radialTol;
 }
 }  // namespace
 

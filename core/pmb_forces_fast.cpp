@@ -9,6 +9,12 @@
 //   3. merges the halos in thread order (deterministic), converts to State::force and sets
 //      s0 = s00 - alpha * s_min from the per-particle minimum stretch kept in the 4th lane;
 //   4. adds the unbonded short-range pairs (damaged particles only) in thread order.
+// Active region (scene ice.active_region, ice.active_tolerance): before the bond loop,
+// particles that have departed from the rigid motion by more than the tolerance are marked
+// active for good, and a row is evaluated once it or one of its partners is active. A skipped
+// bond has both its particles within the tolerance of the rigid motion (its strain below
+// 2 tol / |xi|). With the feature off or tolerance 0 every row is evaluated: the same code
+// path as before, so the result is bit-identical to the full computation.
 // sqrt without the errno check (no result changes: a negative argument cannot occur) lets
 // the compiler emit the bare instruction instead of a call guarded by a branch.
 #pragma GCC optimize("no-math-errno")
@@ -255,7 +261,7 @@ struct Totals {
 template <class T>
 void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>* acc,
               Packed4<T>* halo, std::uint32_t begin, std::uint32_t end, bool shortRange,
-              bool trackFloor, ThreadLists& lists, Totals& totals) {
+              bool trackFloor, const std::uint8_t* rowActive, ThreadLists& lists, Totals& totals) {
   const BondList& bonds = model.bonds;
   const std::uint32_t* offset = bonds.offset.data();
   const std::uint32_t* partner = bonds.partner.data();
@@ -269,6 +275,7 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
   const T nearZero = static_cast<T>(kNearZero);
   double elastic = 0, repulsion = 0;
   for (std::uint32_t i = begin; i < end; ++i) {
+    if (rowActive && !rowActive[i]) continue;  // i and its partners move rigidly
     const Packed4<T> pi = pos[i];
     T fx = 0, fy = 0, fz = 0;
     T sMin = std::numeric_limits<T>::infinity();
@@ -326,6 +333,61 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
   totals.repulsion += repulsion;
 }
 
+// The velocity every particle has while the ice moves as one rigid body: the feed velocity
+// when the whole block is fed, else the ice's initial velocity.
+Vec3 rigidVelocity(const Scene& scene) {
+  const bool fed = scene.boundary.feedVelocity.squaredNorm() > 0;
+  return fed && scene.boundary.feedWholeBlock ? scene.boundary.feedVelocity
+                                              : scene.ice.initialVelocity;
+}
+
+// Updates the active flags and the evaluated rows; returns the row mask, or nullptr when
+// every row is to be evaluated (feature off, tolerance 0, or everything awake).
+const std::uint8_t* updateActiveRegion(const Model& model, State& state, int threads) {
+  const IceSpec& ice = model.scene.ice;
+  const std::size_t n = model.particleCount();
+  if (!ice.activeRegion || !(ice.activeTolerance > 0) || n == 0) {
+    state.active.clear();
+    state.rowActive.clear();
+    state.activeFraction = 1;
+    return nullptr;
+  }
+  if (state.active.size() != n || state.rowActive.size() != n) {
+    state.active.assign(n, 0);
+    state.rowActive.assign(n, 0);
+  }
+  const Vec3 shift = rigidVelocity(model.scene) * state.time;
+  const double tolerance2 = ice.activeTolerance * ice.activeTolerance;
+  const BondList& bonds = model.bonds;
+  std::uint8_t* active = state.active.data();
+  std::uint8_t* rows = state.rowActive.data();
+  std::size_t evaluated = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : evaluated)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (active[i]) continue;
+      if (state.brokenCount[i] > 0 ||
+          (state.position[i] - model.reference[i] - shift).squaredNorm() > tolerance2) {
+        active[i] = 1;
+      }
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!rows[i]) {
+        bool on = active[i] != 0;
+        for (std::uint32_t k = bonds.offset[i]; k < bonds.offset[i + 1] && !on; ++k) {
+          on = active[bonds.partner[k]] != 0;
+        }
+        rows[i] = on ? 1 : 0;
+      }
+      evaluated += rows[i];
+    }
+  }
+  state.activeFraction = static_cast<double>(evaluated) / static_cast<double>(n);
+  return evaluated == n ? nullptr : rows;
+}
+
 template <class T>
 Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
   Buffers<T>& b = buffersOf<T>(s);
@@ -348,6 +410,7 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
   }
   const bool searchUnbonded = shortRange && !damaged.empty();
   if (searchUnbonded) s.cells.build(state.position, 1.35 * mat.dx);
+  const std::uint8_t* rowActive = updateActiveRegion(model, state, s.threads);
 
   double elastic = 0, repulsion = 0;
 #pragma omp parallel num_threads(s.threads) reduction(+ : elastic, repulsion)
@@ -368,7 +431,7 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
 #pragma omp barrier
     Totals totals;
     bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange,
-                trackFloor, lists, totals);
+                trackFloor, rowActive, lists, totals);
     elastic += totals.elastic;
     repulsion += totals.repulsion;
 #pragma omp barrier

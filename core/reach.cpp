@@ -9,7 +9,8 @@ namespace propice {
 RadialEnvelope radialEnvelope(const RigidBody& body, double radialBin) {
   RadialEnvelope e;
   e.radialBin = radialBin;
-  for (const Vec3& v : body.mesh.vertices) e.outerRadius = std::max(e.outerRadius, std::hypot(v.y(), v.z()));
+  for (const Vec3& v : body.mesh.vertices)
+    e.outerRadius = std::max(e.outerRadius, std::hypot(v.y(), v.z()));
   const std::size_t bins = static_cast<std::size_t>(std::ceil(e.outerRadius / radialBin)) + 1;
   e.axialMin.assign(bins, std::numeric_limits<double>::max());
   e.axialMax.assign(bins, -std::numeric_limits<double>::max());

@@ -14,9 +14,9 @@ namespace propice {
 
 // Axial extent of a body at each radius about its spin axis, in its own frame.
 struct RadialEnvelope {
-  double radialBin = 0;        // [m]
+  double radialBin = 0;                    // [m]
   std::vector<double> axialMin, axialMax;  // per bin [m]; empty bins have min > max
-  double outerRadius = 0;      // [m]
+  double outerRadius = 0;                  // [m]
 };
 
 RadialEnvelope radialEnvelope(const RigidBody& body, double radialBin);

@@ -18,6 +18,15 @@ struct RigidBody {
   PanelGrid grid;                     // broad phase in the body frame
   Mat3 axisFrame = Mat3::Identity();  // rotates body +x onto spec.axis
   double boundingRadius = 0;          // [m], body frame, about the centre
+  // One bounding sphere per panel group (mesh.groupNames order), body frame, for the contact
+  // culling (spec.groupCulling): every panel of a group lies inside its sphere.
+  struct Sphere {
+    Vec3 center = Vec3::Zero();  // [m]
+    double radius = 0;           // [m]
+  };
+  std::vector<Sphere> groupSpheres;
+  // True when segment a -> b (body frame) comes within `margin` of some group's sphere.
+  bool segmentNearGroups(const Vec3& a, const Vec3& b, double margin) const;
 
   double angleAt(double t) const;   // [rad] about the spin axis
   BodyPose poseAt(double t) const;  // world = R body + c

@@ -1,6 +1,7 @@
 // Run summary figures and the atomic JSON writer.
 #include "core/run_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +117,25 @@ nlohmann::json runSummary(const Model& model, const State& state, const RunTimin
   }
   j["max_damage"] = maxDamage;
   j["contact_events"] = state.contactEvents;
+  {
+    // Active region: fraction of rows evaluated, per load sample (at most ~200 kept here).
+    nlohmann::json a;
+    const IceSpec& ice = model.scene.ice;
+    a["enabled"] = ice.activeRegion && ice.activeTolerance > 0;
+    a["tolerance_m"] = ice.activeTolerance;
+    a["final_fraction"] = state.activeFraction;
+    double sum = 0;
+    for (const auto& sample : state.activeHistory) sum += sample.second;
+    const std::size_t count = state.activeHistory.size();
+    a["mean_fraction"] = count ? sum / static_cast<double>(count) : state.activeFraction;
+    nlohmann::json history = nlohmann::json::array();
+    const std::size_t stride = std::max<std::size_t>(1, (count + 199) / 200);
+    for (std::size_t k = 0; k < count; k += stride) {
+      history.push_back({state.activeHistory[k].first, state.activeHistory[k].second});
+    }
+    a["history_t_fraction"] = history;
+    j["active_region"] = a;
+  }
   j["momentum_balance_residual"] = momentumResidual(model, state);
   const EnergyTerms e = energy(model, state);
   j["energy_J"] = {{"kinetic", e.kinetic}, {"elastic", e.elastic}, {"short_range", e.shortRange}};

@@ -115,6 +115,8 @@ IceSpec readIce(TableReader r) {
   const std::string pv = r.string("partial_volume", "none", {"none", "lammps"});
   ice.partialVolume = pv == "lammps" ? PartialVolume::LammpsTaper : PartialVolume::None;
   ice.shortRange = r.boolean("short_range", true);
+  ice.activeRegion = r.boolean("active_region", false);
+  ice.activeTolerance = r.number("active_tolerance", 1e-12, 0, 1);
   ice.initialVelocity = r.vec3("initial_velocity", Vec3::Zero());
   r.finish();
   return ice;
@@ -167,6 +169,7 @@ BodySpec readBody(TableReader r, const std::filesystem::path& sceneDir, std::siz
   const std::string det = r.string("contact", "continuous", {"continuous", "end_of_step"});
   b.detection = det == "continuous" ? ContactDetection::Continuous : ContactDetection::EndOfStep;
   b.friction = r.number("friction", 0, 0, 10);
+  b.groupCulling = r.boolean("group_culling", true);
   b.indenterStiffness = r.optionalNumber("indenter_stiffness", 0, 1e40, true);
   if (b.indenterStiffness && b.shape != BodyShape::Sphere) {
     throw InputError(r.where("indenter_stiffness"), "only a sphere can be a LAMMPS indenter");

@@ -37,7 +37,12 @@ struct IceSpec {
   std::optional<double> micromodulus;     // c [N/m^6]; overrides the E-derived value
   double alpha = 0;                       // s0 = s00 - alpha * s_min [-]
   PartialVolume partialVolume = PartialVolume::None;
-  bool shortRange = true;               // repulsion between particles that are not bonded
+  bool shortRange = true;  // repulsion between particles that are not bonded
+  // Active region (core/pmb_forces_fast.cpp): bonds whose two particles have both stayed
+  // within `activeTolerance` [m] of the rigid motion (v_rigid t) are skipped; a particle
+  // that departs from it wakes for good. Tolerance 0 (or activeRegion false) evaluates all.
+  bool activeRegion = false;
+  double activeTolerance = 1e-9;        // [m]
   Vec3 initialVelocity = Vec3::Zero();  // [m/s]
   std::vector<std::string> notches;     // reserved: pre-cracks (none shipped yet)
 };
@@ -74,6 +79,9 @@ struct BodySpec {
   Vec3 velocity = Vec3::Zero();  // translation [m/s]
   ContactDetection detection = ContactDetection::Continuous;
   double friction = 0;  // Coulomb coefficient [-]
+  // Contact culling per panel group (blade, hub): a particle is tested against the panels
+  // only when its step segment reaches a group's bounding sphere. Results are unchanged.
+  bool groupCulling = true;
   // LAMMPS-compatible spherical indenter force K (R - r)^2 instead of panel contact.
   std::optional<double> indenterStiffness;  // K [N/m^3]
 };

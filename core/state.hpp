@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/load_recorder.hpp"
@@ -53,6 +54,14 @@ struct State {
   std::vector<std::uint16_t> brokenCount;  // per particle, both directions
   std::vector<double> stretchLimit;        // per particle s0_i (LAMMPS alpha rule)
   std::size_t brokenBonds = 0;
+  // Active region (scene ice.active_region): 1 once a particle has departed from the rigid
+  // motion (for good); rowActive: 1 once row i's bonds are evaluated (i or a partner
+  // active). Empty when the feature is off. activeFraction: evaluated rows / particles at
+  // the last force evaluation; activeHistory: (t [s], fraction) at each load sample.
+  std::vector<std::uint8_t> active;
+  std::vector<std::uint8_t> rowActive;
+  double activeFraction = 1;
+  std::vector<std::pair<double, double>> activeHistory;
   double elasticEnergy = 0;     // at the last force evaluation [J]
   double shortRangeEnergy = 0;  // [J]
   // Momentum accounting: the ice's momentum changes only by contact and by the supports.

@@ -317,6 +317,13 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
                   << results[finest].variant.label() << ")";
     }
   }
+  bool allFinest = finest < results.size() && metricNames.size() > 1;
+  for (double a : analytical) allFinest = allFinest && std::isnan(a);
+  if (allFinest) {  // one clause instead of one per metric
+    description.str("");
+    description << "all " << metricNames.size() << " metrics from the finest variant ("
+                << results[finest].variant.label() << ")";
+  }
   std::vector<double> cost, error;
   std::vector<std::size_t> ran;
   for (std::size_t i = 0; i < results.size(); ++i) {

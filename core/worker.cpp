@@ -82,6 +82,7 @@ void SimulationWorker::publish(const RunStats& stats) {
   RunStats s = stats;
   s.stepsPerSecond = stepsPerSecond_.load();
   s.bondUpdatesPerSecond = s.stepsPerSecond * static_cast<double>(model_->bonds.size());
+  s.activeFraction = state_.activeFraction;
   sink_.publish(makeSnapshot(*model_, state_, s));
   lastPublishedStep_ = state_.step;
 }

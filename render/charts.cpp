@@ -24,6 +24,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "render/render_context.hpp"
 #include "render/vtk_messages.hpp"
@@ -83,6 +85,34 @@ vtkSmartPointer<vtkTable> makeTable(const std::vector<double>& x, const std::vec
   return table;
 }
 
+// Breaks note lines that would run past the right edge: at the last "; " or space before the
+// limit, else hard. The limit is a conservative character count for the 16 px notes font
+// (about 8 px a character, 16 px margin each side).
+std::vector<std::string> wrapNotes(const std::vector<std::string>& notes, int width) {
+  const std::size_t limit = static_cast<std::size_t>(std::max(20, (width - 32) / 8));
+  std::vector<std::string> out;
+  for (std::string rest : notes) {
+    while (rest.size() > limit) {
+      std::size_t cut = rest.rfind("; ", limit);
+      std::size_t skip = 2;
+      if (cut == std::string::npos || cut < limit / 2) {
+        cut = rest.rfind(' ', limit);
+        skip = 1;
+      }
+      if (cut == std::string::npos || cut <= 2) {  // not inside the continuation indent
+        cut = limit;
+        skip = 0;
+      }
+      out.push_back(rest.substr(0, skip == 2 ? cut + 1 : cut));  // keep the ';'
+      const std::size_t next = rest.find_first_not_of(' ', cut + skip);
+      rest = next == std::string::npos ? std::string() : rest.substr(next);
+      if (!rest.empty()) rest = "  " + rest;  // continuation indent
+    }
+    out.push_back(rest);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::array<unsigned char, 3> chartColor(std::size_t index) {
@@ -110,7 +140,8 @@ Image drawChart(const ChartSpec& spec, RenderContext& context) {
   renderer->SetBackground(1, 1, 1);
   window->AddRenderer(renderer);
 
-  const int notesHeight = spec.notes.empty() ? 0 : 12 + 20 * static_cast<int>(spec.notes.size());
+  const std::vector<std::string> noteLines = wrapNotes(spec.notes, spec.width);
+  const int notesHeight = noteLines.empty() ? 0 : 12 + 20 * static_cast<int>(noteLines.size());
   vtkNew<vtkContextActor> actor;
   vtkNew<vtkChartXY> chart;
   chart->SetAutoSize(false);
@@ -182,9 +213,9 @@ Image drawChart(const ChartSpec& spec, RenderContext& context) {
   renderer->AddActor(actor);
 
   vtkNew<vtkTextActor> notes;
-  if (!spec.notes.empty()) {
+  if (!noteLines.empty()) {
     std::string text;
-    for (const std::string& line : spec.notes) text += (text.empty() ? "" : "\n") + line;
+    for (const std::string& line : noteLines) text += (text.empty() ? "" : "\n") + line;
     notes->SetInput(text.c_str());
     notes->GetTextProperty()->SetFontSize(16);
     notes->GetTextProperty()->SetColor(0.2, 0.2, 0.2);

@@ -96,3 +96,48 @@ duration = 4e-4
   sampled += state.loads.pendingImpulse(0);
   EXPECT_LT((sampled - bodyImpulse).norm(), 1e-6 * bodyImpulse.norm() + 1e-12);
 }
+
+TEST(Contact, GroupCullingChangesNothing) {
+  // A propeller blade milling a small fed block: per-blade culling on and off.
+  const std::string scene = R"(
+[ice]
+size = [0.03, 0.06, 0.03]
+center = [0.021, 0.0, 0.145]
+dx = 0.005
+youngs_modulus = 5e9
+fracture_energy = 2.0
+[boundary]
+feed_velocity = [-0.5, 0.0, 0.0]
+held_face = "+x"
+[[body]]
+shape = "propeller"
+geometry = "../assets/propellers/ice_class_4blade.toml"
+radial_panels = 6
+chordwise_panels = 6
+axis = [1, 0, 0]
+rotation_rate = 150.0
+initial_angle = 0.6
+)";
+  const std::string time = "[time]\nduration = 1.5e-3\n[output]\nload_interval = 2e-5\n";
+  const auto on = test::modelFromToml(scene + "group_culling = true\n" + time);
+  const auto off = test::modelFromToml(scene + "group_culling = false\n" + time);
+  ASSERT_EQ(on->bodies[0].groupSpheres.size(), on->bodies[0].mesh.groupNames.size());
+  State a = makeInitialState(*on), b = makeInitialState(*off);
+  while (static_cast<long>(a.step) < on->time.steps) {
+    step(*on, a);
+    step(*off, b);
+  }
+  ASSERT_GT(a.contactEvents, 0u) << "the blade never reached the ice";
+  EXPECT_EQ(a.contactEvents, b.contactEvents);
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << "particle " << i;
+  }
+  ASSERT_EQ(a.loads.history().size(), b.loads.history().size());
+  for (std::size_t k = 0; k < a.loads.history().size(); ++k) {
+    EXPECT_EQ(a.loads.history()[k].bodies[0].total.force,
+              b.loads.history()[k].bodies[0].total.force);
+    EXPECT_EQ(a.loads.history()[k].bodies[0].total.moment,
+              b.loads.history()[k].bodies[0].total.moment);
+  }
+}

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/integrator.hpp"
+#include "core/pmb_forces.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -112,17 +114,95 @@ duration = 5e-5
 }
 }  // namespace
 
-TEST(Dynamics, ElasticPulseSpeedConvergesToTheBarSpeed) {
-  // The pulse slows where its width nears the horizon and the bar's section (PD and
-  // Rayleigh-Love dispersion); as the pulse widens its speed rises toward the bar speed
-  // sqrt(E_bar / rho), E_bar being this PD bar's own static modulus.
-  double barSpeed = 0;
-  const double narrow = pulseSpeed(0.01, &barSpeed);
-  const double wide = pulseSpeed(0.02, &barSpeed);
-  const double continuum = std::sqrt(5e9 / 900.0);
-  EXPECT_GT(wide, narrow);
-  EXPECT_LT(wide, barSpeed);
-  EXPECT_NEAR(wide / barSpeed, 1.0, 0.05)
-      << "narrow " << narrow << " m/s, wide " << wide << " m/s, bar " << barSpeed
-      << " m/s, sqrt(E/rho) " << continuum << " m/s";
+namespace {
+// The relaxed static modulus of the bar's cross-section: equal and opposite axial loads on
+// the end layers of a 0.1 m bar of the same section, the equilibrium found by conjugate
+// gradients on the (linearised) PD stiffness, E_bar = sigma / strain measured between the
+// quarter points. Unlike an affine field, the surface layer is free to contract.
+double relaxedBarModulus() {
+  const auto model = test::modelFromToml(R"(
+[ice]
+size = [0.1, 0.01, 0.01]
+dx = 0.001
+horizon_factor = 3.015
+density = 900
+youngs_modulus = 5e9
+critical_stretch = 1.0
+short_range = false
+[time]
+steps = 1
+)");
+  const std::size_t n = model->particleCount();
+  State state = makeInitialState(*model);
+  const double xMin = -0.05 + 0.0005, xMax = 0.05 - 0.0005;
+  std::size_t endCount = 0;
+  for (const Vec3& r : model->reference) endCount += std::abs(r.x() - xMin) < 1e-9;
+  const double sigma = 5e3;  // [Pa], strain ~1e-6: linear
+  const double perParticle = sigma * 0.01 * 0.01 / static_cast<double>(endCount);
+  std::vector<Vec3> f(n, Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = model->reference[i].x();
+    if (std::abs(x - xMin) < 1e-9) f[i].x() = -perParticle;
+    if (std::abs(x - xMax) < 1e-9) f[i].x() = perParticle;
+  }
+  // K p = -F(x0 + a p) / a, with a scaling p to ~1e-9 m so the response stays linear.
+  auto stiffness = [&](const std::vector<Vec3>& p, std::vector<Vec3>& out) {
+    double pMax = 0;
+    for (const Vec3& v : p) pMax = std::max(pMax, v.cwiseAbs().maxCoeff());
+    const double a = pMax > 0 ? 1e-9 / pMax : 1;
+    for (std::size_t i = 0; i < n; ++i) state.position[i] = model->reference[i] + a * p[i];
+    computeForcesReference(*model, state);
+    for (std::size_t i = 0; i < n; ++i) out[i] = -state.force[i] / a;
+  };
+  auto dot = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < n; ++i) s += a[i].dot(b[i]);
+    return s;
+  };
+  std::vector<Vec3> u(n, Vec3::Zero()), r = f, p = f, kp(n);
+  double rr = dot(r, r);
+  const double rr0 = rr;
+  for (int it = 0; it < 4000 && rr > 1e-20 * rr0; ++it) {
+    stiffness(p, kp);
+    const double alpha = rr / dot(p, kp);
+    for (std::size_t i = 0; i < n; ++i) {
+      u[i] += alpha * p[i];
+      r[i] -= alpha * kp[i];
+    }
+    const double rrNew = dot(r, r);
+    for (std::size_t i = 0; i < n; ++i) p[i] = r[i] + (rrNew / rr) * p[i];
+    rr = rrNew;
+  }
+  EXPECT_LT(rr, 1e-16 * rr0) << "CG did not converge";
+  // Mean axial displacement of the sections at x = -L/4 and +L/4.
+  double left = 0, right = 0;
+  std::size_t nl = 0, nr = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = model->reference[i].x();
+    if (std::abs(x + 0.0245) < 1e-9) left += u[i].x(), ++nl;
+    if (std::abs(x - 0.0245) < 1e-9) right += u[i].x(), ++nr;
+  }
+  const double strain = (right / nr - left / nl) / 0.049;
+  return sigma / strain;
+}
+}  // namespace
+
+TEST(Dynamics, ElasticPulseTravelsAtTheRelaxedBarSpeed) {
+  // A pulse much wider than the horizon and the section travels at sqrt(E_bar / rho), E_bar
+  // the relaxed static modulus of the same PD bar (measured above), within 2%.
+  // A narrower pulse is slower (PD and Rayleigh-Love dispersion).
+  const double barModulus = relaxedBarModulus();
+  double affineBarSpeed = 0;
+  const double narrow = pulseSpeed(0.01, &affineBarSpeed);
+  const double speed = pulseSpeed(0.02, &affineBarSpeed);
+  EXPECT_GT(speed, narrow);
+  EXPECT_LT(speed, affineBarSpeed);
+  const double expected = std::sqrt(barModulus / 900.0);
+  std::printf(
+      "pulse %.1f m/s (10 mm wide: %.1f m/s), relaxed bar speed %.1f m/s, E_bar/E = %.4f, affine "
+      "%.1f m/s\n",
+      speed, narrow, expected, barModulus / 5e9, affineBarSpeed);
+  EXPECT_NEAR(speed / expected, 1.0, 0.02) << "pulse " << speed << " m/s, relaxed bar speed "
+                                           << expected << " m/s (E_bar/E = " << barModulus / 5e9
+                                           << "), affine bar speed " << affineBarSpeed << " m/s";
 }
