@@ -25,6 +25,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/cell_list.hpp"
 #include "core/pmb_forces.hpp"
 
 namespace propice {
@@ -55,65 +56,6 @@ struct Buffers {
   std::vector<ClassConstants<T>> classes;
 };
 
-// Cells of a uniform grid hashed into about 2N buckets: O(N) to build and to query
-// whatever the spread of the particles (fragments flying apart do not grow it, as they do a
-// dense grid over the bounding box). A bucket may hold other cells' particles: callers check
-// the distance, and the 27 cells around a point are visited by distinct bucket.
-class HashGrid {
- public:
-  void build(const std::vector<Vec3>& points, double cellSize) {
-    inverse_ = 1.0 / cellSize;
-    std::size_t buckets = 64;
-    while (buckets < 2 * points.size()) buckets *= 2;
-    mask_ = buckets - 1;
-    start_.assign(buckets + 1, 0);
-    key_.resize(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      key_[i] = static_cast<std::uint32_t>(bucket(cellOf(points[i])));
-      ++start_[key_[i] + 1];
-    }
-    for (std::size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
-    fill_.assign(start_.begin(), start_.end() - 1);
-    items_.resize(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      items_[fill_[key_[i]]++] = static_cast<std::uint32_t>(i);
-    }
-  }
-
-  template <class Visit>
-  void forEachNear(const Vec3& p, Visit&& visit) const {
-    const Eigen::Vector3i c = cellOf(p);
-    std::size_t seen[27];
-    int count = 0;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::size_t b = bucket(c + Eigen::Vector3i(dx, dy, dz));
-          if (std::find(seen, seen + count, b) != seen + count) continue;
-          seen[count++] = b;
-          for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) visit(items_[k]);
-        }
-  }
-
- private:
-  Eigen::Vector3i cellOf(const Vec3& p) const {
-    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inverse_)),
-                           static_cast<int>(std::floor(p.y() * inverse_)),
-                           static_cast<int>(std::floor(p.z() * inverse_)));
-  }
-  std::size_t bucket(const Eigen::Vector3i& c) const {
-    const std::uint64_t h =
-        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x())) * 73856093u ^
-        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y())) * 19349663u ^
-        static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z())) * 83492791u;
-    return static_cast<std::size_t>((h ^ (h >> 17)) & mask_);
-  }
-
-  double inverse_ = 1;
-  std::size_t mask_ = 0;
-  std::vector<std::uint32_t> start_, fill_, key_, items_;
-};
-
 struct ThreadLists {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;  // (i, j) broken this step
   std::vector<std::pair<std::uint32_t, Vec3>> push;             // unbonded short-range forces
@@ -134,7 +76,7 @@ struct FastKernelScratch::Data {
   Buffers<double> d;
   Buffers<float> f;
   std::vector<ThreadLists> lists;
-  HashGrid cells;
+  CellList cells;  // unbonded short-range search (hashed: fragments may fly far)
 };
 
 FastKernelScratch::FastKernelScratch() = default;
