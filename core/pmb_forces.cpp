@@ -168,11 +168,15 @@ Vec3 computeForcesReference(const Model& model, State& state) {
   state.elasticEnergy = elastic;
   state.shortRangeEnergy = repulsion;
 
-  Vec3 heldForce = Vec3::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (model.held[i]) heldForce += state.force[i];
+  return heldForceSum(model, state);
+}
+
+Vec3 heldForceSum(const Model& model, const State& state) {
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t i = 0; i < model.particleCount(); ++i) {
+    if (model.held[i]) sum += state.force[i];
   }
-  return heldForce;
+  return sum;
 }
 
 Vec3 computeForces(const Model& model, State& state) {

@@ -17,6 +17,9 @@ Vec3 computeForces(const Model& model, State& state);
 // The plain kernel, kept as the reference the fast ones are tested against. Deterministic
 // for a fixed thread count: each thread adds into its own full-size buffer and the buffers
 // are summed in thread order.
+// Sum of state.force over the held particles [N]: the supports' reaction (both kernels).
+Vec3 heldForceSum(const Model& model, const State& state);
+
 Vec3 computeForcesReference(const Model& model, State& state);
 
 // The fast kernel (pmb_forces_fast.cpp): the same physics, equal to the reference to

@@ -439,11 +439,7 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
   state.elasticEnergy = elastic;
   state.shortRangeEnergy = repulsion;
 
-  Vec3 heldForce = Vec3::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (model.held[i]) heldForce += state.force[i];
-  }
-  return heldForce;
+  return heldForceSum(model, state);
 }
 
 }  // namespace

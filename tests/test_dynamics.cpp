@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "core/integrator.hpp"
 #include "core/pmb_forces.hpp"
@@ -68,19 +69,24 @@ double pulsePeak(const Model& model, const State& state, double fromX) {
   return line[k].first + 0.5 * h * (a - c) / (a - 2 * b + c);
 }
 
-// Speed of the right-going half of a Gaussian velocity pulse of the given width, started at
-// the centre of a 0.3 m bar of 10 mm x 10 mm section, timed between 10 and 50 us (before any
-// reflection returns).
-double pulseSpeed(double width, double* barSpeed) {
-  const auto model = test::modelFromToml(R"(
+// The elastic ice bar of the pulse and static-modulus checks: 10 mm x 10 mm section at
+// dx = 1 mm, no fracture, no short-range forces; the caller adds its length (`size`).
+const std::string kElasticBar = R"(
 [ice]
-size = [0.3, 0.01, 0.01]
 dx = 0.001
 horizon_factor = 3.015
 density = 900
 youngs_modulus = 5e9
 critical_stretch = 1.0
 short_range = false
+)";
+
+// Speed of the right-going half of a Gaussian velocity pulse of the given width, started at
+// the centre of a 0.3 m bar of 10 mm x 10 mm section, timed between 10 and 50 us (before any
+// reflection returns).
+double pulseSpeed(double width, double* barSpeed) {
+  const auto model = test::modelFromToml(kElasticBar + R"(
+size = [0.3, 0.01, 0.01]
 [initial_pulse]
 amplitude = 0.01
 center = 0.0
@@ -120,15 +126,8 @@ namespace {
 // gradients on the (linearised) PD stiffness, E_bar = sigma / strain measured between the
 // quarter points. Unlike an affine field, the surface layer is free to contract.
 double relaxedBarModulus() {
-  const auto model = test::modelFromToml(R"(
-[ice]
+  const auto model = test::modelFromToml(kElasticBar + R"(
 size = [0.1, 0.01, 0.01]
-dx = 0.001
-horizon_factor = 3.015
-density = 900
-youngs_modulus = 5e9
-critical_stretch = 1.0
-short_range = false
 [time]
 steps = 1
 )");
