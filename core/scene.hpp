@@ -44,7 +44,6 @@ struct IceSpec {
   bool activeRegion = false;
   double activeTolerance = 1e-9;        // [m]
   Vec3 initialVelocity = Vec3::Zero();  // [m/s]
-  std::vector<std::string> notches;     // reserved: pre-cracks (none shipped yet)
 };
 
 // A Gaussian velocity pulse along x: v_x = amplitude * exp(-((x - center) / width)^2).

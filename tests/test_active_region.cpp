@@ -12,45 +12,13 @@ using namespace propice;
 
 namespace {
 
-// A small milling scene: the default propeller, spun ten times faster so that a blade tip
-// enters the lower edge of a small fed block within a few hundred steps.
-std::string miniMilling(const std::string& ice) {
-  return R"(
-[ice]
-size = [0.03, 0.06, 0.03]
-center = [0.021, 0.0, 0.145]
-dx = 0.005
-youngs_modulus = 5e9
-fracture_energy = 2.0
-)" + ice +
-         R"(
-[boundary]
-feed_velocity = [-0.5, 0.0, 0.0]
-held_face = "+x"
-[[body]]
-name = "propeller"
-shape = "propeller"
-geometry = "../assets/propellers/ice_class_4blade.toml"
-radial_panels = 6
-chordwise_panels = 6
-axis = [1, 0, 0]
-rotation_rate = 150.0
-initial_angle = 0.6
-[time]
-duration = 1.5e-3
-safety_factor = 0.8
-[output]
-load_interval = 2e-5
-)";
-}
-
 struct Outcome {
   State state;
   std::vector<double> mx, fx;  // total moment and force along the shaft per sample
 };
 
 Outcome simulate(const std::string& ice) {
-  const auto model = test::modelFromToml(miniMilling(ice));
+  const auto model = test::modelFromToml(test::miniMillingScene(ice));
   Outcome r{makeInitialState(*model), {}, {}};
   while (static_cast<long>(r.state.step) < model->time.steps) step(*model, r.state);
   for (const LoadSample& s : r.state.loads.history()) {

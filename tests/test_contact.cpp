@@ -99,28 +99,8 @@ duration = 4e-4
 
 TEST(Contact, GroupCullingChangesNothing) {
   // A propeller blade milling a small fed block: per-blade culling on and off.
-  const std::string scene = R"(
-[ice]
-size = [0.03, 0.06, 0.03]
-center = [0.021, 0.0, 0.145]
-dx = 0.005
-youngs_modulus = 5e9
-fracture_energy = 2.0
-[boundary]
-feed_velocity = [-0.5, 0.0, 0.0]
-held_face = "+x"
-[[body]]
-shape = "propeller"
-geometry = "../assets/propellers/ice_class_4blade.toml"
-radial_panels = 6
-chordwise_panels = 6
-axis = [1, 0, 0]
-rotation_rate = 150.0
-initial_angle = 0.6
-)";
-  const std::string time = "[time]\nduration = 1.5e-3\n[output]\nload_interval = 2e-5\n";
-  const auto on = test::modelFromToml(scene + "group_culling = true\n" + time);
-  const auto off = test::modelFromToml(scene + "group_culling = false\n" + time);
+  const auto on = test::modelFromToml(test::miniMillingScene("", "group_culling = true"));
+  const auto off = test::modelFromToml(test::miniMillingScene("", "group_culling = false"));
   ASSERT_EQ(on->bodies[0].groupSpheres.size(), on->bodies[0].mesh.groupNames.size());
   State a = makeInitialState(*on), b = makeInitialState(*off);
   while (static_cast<long>(a.step) < on->time.steps) {
