@@ -21,6 +21,7 @@
 #include "core/integrator.hpp"
 #include "core/model.hpp"
 #include "core/pmb_forces.hpp"
+#include "core/pmb_row_pass.hpp"
 #include "core/scene.hpp"
 
 namespace propice::app {
@@ -235,6 +236,11 @@ int runBench(const BenchArgs& args) {
   const int repeats = n > 50000 ? 20 : 100;
   const double fast =
       timeKernel([&](State& s) { computeForcesFast(*model, s, model->scene.precision); }, repeats);
+  const double generic = timeKernel(
+      [&](State& s) {
+        computeForcesFast(*model, s, model->scene.precision, RowPassChoice::Generic);
+      },
+      repeats);
   const double reference =
       timeKernel([&](State& s) { computeForcesReference(*model, s); }, std::max(5, repeats / 4));
 
@@ -252,6 +258,8 @@ int runBench(const BenchArgs& args) {
       "force kernel per call: fast %.3f ms (%.3e bonds/s), reference %.3f ms (%.3e "
       "bonds/s), speed-up %.2fx\n",
       1e3 * fast, bonds / fast, 1e3 * reference, bonds / reference, reference / fast);
+  std::printf("row pass: %s; the generic row pass %.3f ms per call (%.2fx the time)\n",
+              rowPassInstructionSet(), 1e3 * generic, generic / fast);
   std::printf(
       "peak RSS: %.1f MB, %.0f bytes/particle (%.0f bytes/particle above the %.1f MB "
       "before set-up)\n",
@@ -262,7 +270,8 @@ int runBench(const BenchArgs& args) {
   summary << " problem=" << (args.scene.empty() ? args.problem : "scene") << " particles=" << n
           << " bonds=" << static_cast<long>(bonds) << " steps=" << steps
           << " ms_per_step=" << 1e3 * perStep << " bond_updates_per_s=" << bonds / perStep
-          << " kernel_ms=" << 1e3 * fast << " reference_kernel_ms=" << 1e3 * reference
+          << " kernel_ms=" << 1e3 * fast << " generic_kernel_ms=" << 1e3 * generic
+          << " reference_kernel_ms=" << 1e3 * reference
           << " bytes_per_particle=" << static_cast<double>(peak) / n;
 
   if (args.lammps) {

@@ -6,8 +6,8 @@
 
 namespace propice {
 
-// Reference positions [m], ordered so that nearby particles are nearby in memory
-// (x fastest within z-y slabs of cells), which the bond loop's cache behaviour needs.
+// Reference positions [m], x fastest, then y, then z; buildModel re-orders them for the
+// bond loop's cache (core/particle_order.hpp).
 std::vector<Vec3> makeLattice(const IceSpec& ice);
 
 }  // namespace propice

@@ -11,6 +11,7 @@
 #include "core/boundary.hpp"
 #include "core/errors.hpp"
 #include "core/lattice.hpp"
+#include "core/particle_order.hpp"
 #include "core/reach.hpp"
 
 namespace propice {
@@ -94,6 +95,9 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
     model->bodies.push_back(makeRigidBody(scene.bodies[b], mat.dx));
   }
   if (scene.ice.autoExtent) keepReachablePart(*model);
+  std::vector<std::uint32_t> order = localityOrder(model->reference, mat.dx);
+  applyOrder(model->reference, order);
+  applyOrder(model->held, order);
   model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
 
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {

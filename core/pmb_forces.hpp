@@ -14,12 +14,12 @@ namespace propice {
 // LAMMPS alpha rule). Uses the fast kernel in the scene's precision (Scene::precision).
 Vec3 computeForces(const Model& model, State& state);
 
-// The plain kernel, kept as the reference the fast ones are tested against. Deterministic
-// for a fixed thread count: each thread adds into its own full-size buffer and the buffers
-// are summed in thread order.
 // Sum of state.force over the held particles [N]: the supports' reaction (both kernels).
 Vec3 heldForceSum(const Model& model, const State& state);
 
+// The plain kernel, kept as the reference the fast ones are tested against. Deterministic
+// for a fixed thread count: each thread adds into its own full-size buffer and the buffers
+// are summed in thread order.
 Vec3 computeForcesReference(const Model& model, State& state);
 
 // The fast kernel (pmb_forces_fast.cpp): the same physics, equal to the reference to
@@ -27,7 +27,11 @@ Vec3 computeForcesReference(const Model& model, State& state);
 // own rows directly and the few rows past its block into a small halo buffer, merged in
 // thread order (deterministic for a fixed thread count). Precision::Float evaluates bonds
 // in float (positions relative to the block centre) and accumulates forces in float.
-Vec3 computeForcesFast(const Model& model, State& state, Precision precision);
+// `rowPass` picks the bond loop's inner kernel (core/pmb_row_pass.hpp): the best this CPU
+// runs (AVX-512 where it has it) or the generic one, which tests compare it against.
+enum class RowPassChoice { Best, Generic };
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
+                       RowPassChoice rowPass = RowPassChoice::Best);
 
 // One bond's force on particle i [N] for current separation d = x_j - x_i, reference length
 // r0 and partial-volume factor beta; `stretch` receives s. Shared by the kernel and tests.

@@ -15,38 +15,21 @@
 // bond has both its particles within the tolerance of the rigid motion (its strain below
 // 2 tol / |xi|). With the feature off or tolerance 0 every row is evaluated: the same code
 // path as before, so the result is bit-identical to the full computation.
-// sqrt without the errno check (no result changes: a negative argument cannot occur) lets
-// the compiler emit the bare instruction instead of a call guarded by a branch.
-#pragma GCC optimize("no-math-errno")
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "core/cell_list.hpp"
 #include "core/pmb_forces.hpp"
+#include "core/pmb_row_pass.hpp"
 
 namespace propice {
 
 namespace {
-
-template <class T>
-struct alignas(4 * sizeof(T)) Packed4 {
-  T v[4];
-};
-
-// Per bond-length class constants, in the kernel's precision.
-template <class T>
-struct ClassConstants {
-  T r0;       // |xi| [m]
-  T inverse;  // 1 / |xi|
-  T cbv2;     // c beta V^2 [N/m]
-  T energy;   // 0.5 c |xi| beta V^2 [J] (times s^2)
-  T contact;  // short-range distance min(0.9 |xi|, 1.35 dx) [m]
-  T padding[3];
-};
 
 template <class T>
 struct Buffers {
@@ -54,6 +37,8 @@ struct Buffers {
   std::vector<Packed4<T>> accumulator;        // fx, fy, fz, s_min over intact bonds
   std::vector<std::vector<Packed4<T>>> halo;  // per thread: rows [rowEnd, haloEnd)
   std::vector<ClassConstants<T>> classes;
+  std::vector<T> classTable;                        // the same, [kClassFields][kClassTableSize]
+  std::vector<std::vector<std::uint8_t>> breaking;  // per thread: a row's breaking flags
 };
 
 struct ThreadLists {
@@ -111,6 +96,7 @@ void allocate(const Model& model, FastKernelScratch::Data& s) {
   b.position.assign(n, {});
   b.accumulator.assign(n, {});
   b.halo.resize(static_cast<std::size_t>(s.threads));
+  b.breaking.assign(static_cast<std::size_t>(s.threads), {});
   for (int t = 0; t < s.threads; ++t) {
     b.halo[static_cast<std::size_t>(t)].assign(s.haloEnd[t] - s.rowBegin[t + 1], {});
   }
@@ -127,6 +113,12 @@ void allocate(const Model& model, FastKernelScratch::Data& s) {
     k.energy = static_cast<T>(0.5 * mat.micromodulus * r0 * beta * mat.volume * mat.volume);
     k.contact = static_cast<T>(shortRangeDistance(r0, mat.dx));
     b.classes.push_back(k);
+  }
+  b.classTable.assign(kClassFields * kClassTableSize, T(0));
+  for (std::size_t c = 0; c < b.classes.size() && c < kClassTableSize; ++c) {
+    const ClassConstants<T>& k = b.classes[c];
+    const T fields[kClassFields] = {k.r0, k.inverse, k.cbv2, k.energy, k.contact};
+    for (int f = 0; f < kClassFields; ++f) b.classTable[f * kClassTableSize + c] = fields[f];
   }
 }
 
@@ -193,86 +185,77 @@ FastKernelScratch::Data& prepare(const Model& model, State& state, Precision pre
   return s;
 }
 
-struct Totals {
+struct RowSums {
   double elastic = 0;
   double repulsion = 0;
 };
+
+template <class T>
+auto bestRowPass() {
+  if constexpr (std::is_same_v<T, float>) {
+    return bestRowPassFloat();
+  } else {
+    return bestRowPassDouble();
+  }
+}
 
 // The bond loop of one thread over rows [begin, end). Partners j < end are written to
 // `acc` directly (this thread owns those rows), the rest to `halo` (index j - end).
 template <class T>
 void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>* acc,
               Packed4<T>* halo, std::uint32_t begin, std::uint32_t end, bool shortRange,
-              bool trackFloor, const std::uint8_t* rowActive, ThreadLists& lists, Totals& totals) {
+              const std::uint8_t* rowActive, RowPassChoice choice,
+              std::vector<std::uint8_t>& breaking, ThreadLists& lists, RowSums& sums) {
   const BondList& bonds = model.bonds;
   const std::uint32_t* offset = bonds.offset.data();
   const std::uint32_t* partner = bonds.partner.data();
-  const std::uint8_t* lengthClass = bonds.lengthClass.data();
   std::uint8_t* broken = state.broken.data();
-  const Packed4<T>* pos = b.position.data();
-  const ClassConstants<T>* classes = b.classes.data();
   const PmbMaterial& mat = model.material;
-  const T srStiffness =
-      static_cast<T>(15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon);  // [N/m^2]
-  const T nearZero = static_cast<T>(kNearZero);
-  double elastic = 0, repulsion = 0;
+  RowInput<T> in{};
+  in.position = b.position.data();
+  in.classes = b.classes.data();
+  in.classTable = b.classTable.data();
+  in.classCount = static_cast<std::uint32_t>(b.classes.size());
+  in.srStiffness = static_cast<T>(15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon);
+  in.nearZero = static_cast<T>(kNearZero);
+  in.shortRange = shortRange;
+  const bool vectorFits = choice == RowPassChoice::Best &&
+                          in.classCount <= rowPassAvx512MaxClasses(std::is_same_v<T, float>) &&
+                          model.particleCount() < (std::size_t{1} << 29);
+  const auto pass = vectorFits
+                        ? bestRowPass<T>()
+                        : static_cast<void (*)(const RowInput<T>&, RowOutput<T>&)>(rowPassGeneric);
+  RowOutput<T> out{};
+  out.accumulator = acc;
+  out.halo = halo;
+  out.ownedEnd = end;
   for (std::uint32_t i = begin; i < end; ++i) {
     if (rowActive && !rowActive[i]) continue;  // i and its partners move rigidly
-    const Packed4<T> pi = pos[i];
-    T fx = 0, fy = 0, fz = 0;
-    T sMin = std::numeric_limits<T>::infinity();
-    T rowElastic = 0;
-    for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const Packed4<T>& pj = pos[j];
-      const T dx = pj.v[0] - pi.v[0];
-      const T dy = pj.v[1] - pi.v[1];
-      const T dz = pj.v[2] - pi.v[2];
-      const T r = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const ClassConstants<T>& c = classes[lengthClass[k]];
-      T scale = 0;  // force on i = scale * (x_j - x_i) * r
-      T sBond = std::numeric_limits<T>::infinity();
-      if (!broken[k]) {
-        T dr = r - c.r0;
-        if (std::abs(dr) < nearZero) dr = 0;
-        const T s = dr * c.inverse;
-        scale = c.cbv2 * s;
-        rowElastic += c.energy * s * s;
-        sBond = s;
-        // LAMMPS: the bond breaks after this step's force, against s0 of the last step.
-        if (s > std::min(pi.v[3], pj.v[3])) {
-          broken[k] = 1;
-          lists.broken.emplace_back(i, j);
-        }
-        sMin = std::min(sMin, s);
+    const std::uint32_t k0 = offset[i];
+    in.partner = partner + k0;
+    in.lengthClass = bonds.lengthClass.data() + k0;
+    in.broken = broken + k0;
+    in.i = i;
+    in.count = offset[i + 1] - k0;
+    if (breaking.size() < in.count) breaking.resize((in.count + 15) / 16 * 16);
+    out.breaking = breaking.data();
+    pass(in, out);
+    sums.elastic += static_cast<double>(out.elastic);
+    sums.repulsion += static_cast<double>(out.repulsion);
+    if (out.anyBreaking) {
+      for (std::uint32_t k = 0; k < in.count; ++k) {
+        if (!out.breaking[k]) continue;
+        broken[k0 + k] = 1;
+        lists.broken.emplace_back(i, in.partner[k]);
       }
-      if (shortRange && r < c.contact) {
-        const T gap = c.contact - r;
-        scale -= srStiffness * gap;
-        repulsion += 0.5 * static_cast<double>(srStiffness) * gap * gap;
-      }
-      Packed4<T>& target = j < end ? acc[j] : halo[j - end];
-      if (trackFloor) target.v[3] = std::min(target.v[3], sBond);
-      if (scale == 0 || !(r > 0)) continue;
-      const T q = scale / r;
-      const T gx = q * dx, gy = q * dy, gz = q * dz;
-      fx += gx;
-      fy += gy;
-      fz += gz;
-      target.v[0] -= gx;
-      target.v[1] -= gy;
-      target.v[2] -= gz;
     }
     // Row i's own bonds come after the contributions of earlier rows, as in the reference.
     Packed4<T>& mine = acc[i];
-    mine.v[0] += fx;
-    mine.v[1] += fy;
-    mine.v[2] += fz;
-    mine.v[3] = std::min(mine.v[3], sMin);
-    elastic += static_cast<double>(rowElastic);
+    mine.v[0] += out.force[0];
+    mine.v[1] += out.force[1];
+    mine.v[2] += out.force[2];
+    mine.v[3] = std::min(mine.v[3], out.minStretch);
   }
-  totals.elastic += elastic;
-  totals.repulsion += repulsion;
 }
 
 // The velocity every particle has while the ice moves as one rigid body: the feed velocity
@@ -331,7 +314,7 @@ const std::uint8_t* updateActiveRegion(const Model& model, State& state, int thr
 }
 
 template <class T>
-Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
+Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassChoice choice) {
   Buffers<T>& b = buffersOf<T>(s);
   const PmbMaterial& mat = model.material;
   const std::size_t n = model.particleCount();
@@ -371,11 +354,11 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
     std::vector<Packed4<T>>& halo = b.halo[static_cast<std::size_t>(t)];
     std::fill(halo.begin(), halo.end(), Packed4<T>{{0, 0, 0, infinity}});
 #pragma omp barrier
-    Totals totals;
+    RowSums sums;
     bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange,
-                trackFloor, rowActive, lists, totals);
-    elastic += totals.elastic;
-    repulsion += totals.repulsion;
+                rowActive, choice, b.breaking[static_cast<std::size_t>(t)], lists, sums);
+    elastic += sums.elastic;
+    repulsion += sums.repulsion;
 #pragma omp barrier
     // Each thread adds the lower threads' halos into its own rows, in thread order.
     for (int u = 0; u < t; ++u) {
@@ -444,11 +427,12 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s) {
 
 }  // namespace
 
-Vec3 computeForcesFast(const Model& model, State& state, Precision precision) {
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
+                       RowPassChoice rowPass) {
   const int threads = std::max(1, omp_get_max_threads());
   FastKernelScratch::Data& s = prepare(model, state, precision, threads);
-  if (precision == Precision::Float) return run<float>(model, state, s);
-  return run<double>(model, state, s);
+  if (precision == Precision::Float) return run<float>(model, state, s, rowPass);
+  return run<double>(model, state, s, rowPass);
 }
 
 }  // namespace propice

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include "core/pmb_forces.hpp"
+#include "core/pmb_row_pass.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -47,6 +49,22 @@ double maxNorm(const std::vector<Vec3>& v) {
   return m;
 }
 
+// Two evaluations of the same state agree to round-off in double: forces, s0, broken bonds
+// and energies.
+void expectSameToRoundOff(const Model& model, const State& got, const State& want) {
+  const double scale = maxNorm(want.force);
+  ASSERT_GT(scale, 0);
+  for (std::size_t i = 0; i < model.particleCount(); ++i) {
+    ASSERT_LE((got.force[i] - want.force[i]).norm(), 1e-12 * scale) << "particle " << i;
+    ASSERT_NEAR(got.stretchLimit[i], want.stretchLimit[i], 1e-15) << "particle " << i;
+    ASSERT_EQ(got.brokenCount[i], want.brokenCount[i]) << "particle " << i;
+  }
+  EXPECT_EQ(got.broken, want.broken);
+  EXPECT_EQ(got.brokenBonds, want.brokenBonds);
+  EXPECT_NEAR(got.elasticEnergy, want.elasticEnergy, 1e-11 * want.elasticEnergy);
+  EXPECT_NEAR(got.shortRangeEnergy, want.shortRangeEnergy, 1e-11 * want.shortRangeEnergy + 1e-300);
+}
+
 }  // namespace
 
 TEST(PmbFast, DoubleKernelEqualsReferenceToRoundOff) {
@@ -60,18 +78,7 @@ TEST(PmbFast, DoubleKernelEqualsReferenceToRoundOff) {
   for (int round = 0; round < 3; ++round) {
     computeForcesFast(*model, fast, Precision::Double);
     computeForcesReference(*model, reference);
-    const double scale = maxNorm(reference.force);
-    ASSERT_GT(scale, 0);
-    for (std::size_t i = 0; i < model->particleCount(); ++i) {
-      ASSERT_LE((fast.force[i] - reference.force[i]).norm(), 1e-12 * scale) << "particle " << i;
-      ASSERT_NEAR(fast.stretchLimit[i], reference.stretchLimit[i], 1e-15) << "particle " << i;
-      ASSERT_EQ(fast.brokenCount[i], reference.brokenCount[i]) << "particle " << i;
-    }
-    EXPECT_EQ(fast.broken, reference.broken);
-    EXPECT_EQ(fast.brokenBonds, reference.brokenBonds);
-    EXPECT_NEAR(fast.elasticEnergy, reference.elasticEnergy, 1e-11 * reference.elasticEnergy);
-    EXPECT_NEAR(fast.shortRangeEnergy, reference.shortRangeEnergy,
-                1e-11 * reference.shortRangeEnergy + 1e-300);
+    expectSameToRoundOff(*model, fast, reference);
     if (round == 0) {
       EXPECT_GT(reference.brokenBonds, 0u);
       EXPECT_GT(reference.shortRangeEnergy, 0);
@@ -112,4 +119,43 @@ TEST(PmbFast, ScratchIsNotSharedByCopies) {
   computeForces(*model, b);
   EXPECT_TRUE(b.work.fast.data);
   EXPECT_NE(a.work.fast.data.get(), b.work.fast.data.get());
+}
+
+// The vector row pass (AVX-512 where the CPU has it) against the generic one, through the
+// whole kernel: in double equal to round-off with the same bonds broken, in float within
+// float round-off. Rows of every length occur (surface particles), so masked tails are used.
+TEST(PmbFast, VectorRowPassEqualsGenericOne) {
+  if (std::string(rowPassInstructionSet()) == "generic") {
+    GTEST_SKIP() << "this CPU runs only the generic row pass";
+  }
+  const auto model = test::modelFromToml(kBlock);
+  State vector = makeInitialState(*model);
+  deform(*model, vector, 2e-3, 7);
+  State generic = vector;
+  for (int round = 0; round < 3; ++round) {
+    computeForcesFast(*model, vector, Precision::Double, RowPassChoice::Best);
+    computeForcesFast(*model, generic, Precision::Double, RowPassChoice::Generic);
+    expectSameToRoundOff(*model, vector, generic);
+    if (round == 0) {
+      EXPECT_GT(generic.brokenBonds, 0u);
+    }
+    deform(*model, vector, 5e-4, 11 + round);
+    generic.position = vector.position;
+  }
+
+  // Float, below the breaking strain: the two float paths differ by float round-off only.
+  State floatVector = makeInitialState(*model);
+  deform(*model, floatVector, 5e-5, 3);
+  State floatGeneric = floatVector;
+  computeForcesFast(*model, floatVector, Precision::Float, RowPassChoice::Best);
+  computeForcesFast(*model, floatGeneric, Precision::Float, RowPassChoice::Generic);
+  const double scale = maxNorm(floatGeneric.force);
+  double worst = 0;
+  for (std::size_t i = 0; i < model->particleCount(); ++i) {
+    worst = std::max(worst, (floatVector.force[i] - floatGeneric.force[i]).norm());
+  }
+  EXPECT_LT(worst, 1e-5 * scale);  // measured 1e-7: a few float ulps of the largest force
+  EXPECT_EQ(floatVector.broken, floatGeneric.broken);
+  std::printf("%s row pass vs generic, float: max |dF| / max |F| = %.2e\n", rowPassInstructionSet(),
+              worst / scale);
 }
