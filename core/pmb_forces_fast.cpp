@@ -8,7 +8,8 @@
 //      own rows directly and the partners past its block into a halo buffer;
 //   3. merges the halos in thread order (deterministic), converts to State::force and sets
 //      s0 = s00 - alpha * s_min from the per-particle minimum stretch kept in the 4th lane;
-//   4. adds the unbonded short-range pairs (damaged particles only) in thread order.
+//   4. adds the unbonded short-range pairs (damaged particles only; a Verlet list, see
+//      unbonded_pairs.hpp) in thread order.
 // Active region (scene ice.active_region, ice.active_tolerance): before the bond loop,
 // particles that have departed from the rigid motion by more than the tolerance are marked
 // active for good, and a row is evaluated once it or one of its partners is active. A skipped
@@ -23,9 +24,9 @@
 #include <limits>
 #include <type_traits>
 
-#include "core/cell_list.hpp"
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
+#include "core/unbonded_pairs.hpp"
 
 namespace propice {
 
@@ -61,7 +62,7 @@ struct FastKernelScratch::Data {
   Buffers<double> d;
   Buffers<float> f;
   std::vector<ThreadLists> lists;
-  CellList cells;  // unbonded short-range search (hashed: fragments may fly far)
+  UnbondedPairs unbonded;  // unbonded short-range candidates
 };
 
 FastKernelScratch::FastKernelScratch() = default;
@@ -324,7 +325,6 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
   const bool trackFloor = alpha > 0;
   const Vec3 origin = std::is_same_v<T, float> ? s.origin : Vec3::Zero();
   const T infinity = std::numeric_limits<T>::infinity();
-  const double horizon2 = mat.horizon * mat.horizon;
   const double srStiffness = 15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon;
 
   // Unbonded pairs can only come close where bonds have broken.
@@ -333,8 +333,8 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
   for (std::size_t i = 0; i < n; ++i) {
     if (state.brokenCount[i] > 0) damaged.push_back(static_cast<std::uint32_t>(i));
   }
-  const bool searchUnbonded = shortRange && !damaged.empty();
-  if (searchUnbonded) s.cells.build(state.position, 1.35 * mat.dx);
+  const std::vector<UnbondedPairs::Pair>* unbonded =
+      shortRange && !damaged.empty() ? &s.unbonded.update(model, state.position, damaged) : nullptr;
   const std::uint8_t* rowActive = updateActiveRegion(model, state, s.threads);
 
   double elastic = 0, repulsion = 0;
@@ -383,28 +383,19 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
       }
     }
 
-    if (searchUnbonded) {
+    if (unbonded) {
 #pragma omp for schedule(static)
-      for (std::size_t k = 0; k < damaged.size(); ++k) {
-        const std::uint32_t i = damaged[k];
-        const Vec3 xi = state.position[i];
-        s.cells.forEachNear(xi, [&](std::uint32_t j) {
-          if (j == i) return;
-          // A pair of two damaged particles is taken once, from its lower index.
-          if (state.brokenCount[j] > 0 && j < i) return;
-          const Vec3 xi0 = model.reference[j] - model.reference[i];
-          const double r02 = xi0.squaredNorm();
-          if (r02 <= horizon2) return;  // bonded: handled in the bond loop
-          const Vec3 d = state.position[j] - xi;
-          const double r = d.norm();
-          const double contact = shortRangeDistance(std::sqrt(r02), mat.dx);
-          if (r < contact && r > 0) {
-            const Vec3 push = (srStiffness * (contact - r) / r) * d;  // on j, away from i
-            lists.push.emplace_back(i, -push);
-            lists.push.emplace_back(j, push);
-            repulsion += 0.5 * srStiffness * (contact - r) * (contact - r);
-          }
-        });
+      for (std::size_t k = 0; k < unbonded->size(); ++k) {
+        const UnbondedPairs::Pair& pair = (*unbonded)[k];
+        const Vec3 d = state.position[pair.j] - state.position[pair.i];
+        const double r = d.norm();
+        if (r < pair.contact && r > 0) {
+          const double gap = pair.contact - r;
+          const Vec3 push = (srStiffness * gap / r) * d;  // on j, away from i
+          lists.push.emplace_back(pair.i, -push);
+          lists.push.emplace_back(pair.j, push);
+          repulsion += 0.5 * srStiffness * gap * gap;
+        }
       }
     }
   }

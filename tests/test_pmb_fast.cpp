@@ -8,6 +8,7 @@
 
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
+#include "core/unbonded_pairs.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -158,4 +159,39 @@ TEST(PmbFast, VectorRowPassEqualsGenericOne) {
   EXPECT_EQ(floatVector.broken, floatGeneric.broken);
   std::printf("%s row pass vs generic, float: max |dF| / max |F| = %.2e\n", rowPassInstructionSet(),
               worst / scale);
+}
+
+// The unbonded short-range pairs come from a Verlet list (core/unbonded_pairs.hpp), rebuilt
+// only when a particle has moved half its skin and extended as particles get damaged. Under
+// a random walk that crosses the skin many times and keeps breaking bonds, the forces must
+// stay those of the reference kernel, which searches every pair at every evaluation.
+TEST(PmbFast, UnbondedPairListMatchesPerStepSearch) {
+  const auto model = test::modelFromToml(kBlock);
+  State fast = makeInitialState(*model);
+  deform(*model, fast, 2e-3, 21);
+  State reference = fast;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> walk(0, 0.015 * model->material.dx);
+  UnbondedPairs list;  // fed the same states, to count its rebuilds
+  std::vector<std::uint32_t> damaged;
+  for (int round = 0; round < 16; ++round) {
+    computeForcesFast(*model, fast, Precision::Double);
+    computeForcesReference(*model, reference);
+    expectSameToRoundOff(*model, fast, reference);
+    damaged.clear();
+    for (std::uint32_t i = 0; i < fast.position.size(); ++i) {
+      if (fast.brokenCount[i] > 0) damaged.push_back(i);
+    }
+    list.update(*model, fast.position, damaged);
+    // A third of the particles take a step each round (~0.015 dx per axis): over the rounds the
+    // walk exceeds the skin, so the list is rebuilt, and more bonds break in between.
+    for (std::size_t i = 0; i < fast.position.size(); i += 3) {
+      fast.position[i] += Vec3(walk(rng), walk(rng), walk(rng));
+    }
+    reference.position = fast.position;
+  }
+  EXPECT_GT(reference.shortRangeEnergy, 0);
+  std::printf("unbonded pair list: %zu rebuilds in 16 evaluations\n", list.rebuilds());
+  EXPECT_GT(list.rebuilds(), 1u);   // the walk crossed the skin
+  EXPECT_LT(list.rebuilds(), 16u);  // and the list outlived some rounds
 }
