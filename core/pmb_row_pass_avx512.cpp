@@ -60,15 +60,27 @@ struct Lanes<double> {
     const V zs03 = _mm512_shuffle_f64x2(gz, s, 0x44), zs47 = _mm512_shuffle_f64x2(gz, s, 0xEE);
     const V a[4] = {_mm512_permutex2var_pd(xy03, xy, zs03), _mm512_permutex2var_pd(xy03, zs, zs03),
                     _mm512_permutex2var_pd(xy47, xy, zs47), _mm512_permutex2var_pd(xy47, zs, zs47)};
-    for (unsigned l = 0; l < n && l < 8; ++l) {
-      const __m256d g =
-          (l & 1) ? _mm512_extractf64x4_pd(a[l / 2], 1) : _mm512_castpd512_pd256(a[l / 2]);
-      const std::uint32_t j = partner[l];
+    const auto update = [&out](std::uint32_t j, __m256d g) {
       double* target = j < out.ownedEnd ? out.accumulator[j].v : out.halo[j - out.ownedEnd].v;
       __m256d t = _mm256_load_pd(target);
       t = _mm256_mask_sub_pd(t, 0x7, t, g);
       t = _mm256_mask_min_pd(t, 0x8, t, g);
       _mm256_store_pd(target, t);
+    };
+    if (n >= 8) {  // unrolled, so that the records stay in registers
+      update(partner[0], _mm512_castpd512_pd256(a[0]));
+      update(partner[1], _mm512_extractf64x4_pd(a[0], 1));
+      update(partner[2], _mm512_castpd512_pd256(a[1]));
+      update(partner[3], _mm512_extractf64x4_pd(a[1], 1));
+      update(partner[4], _mm512_castpd512_pd256(a[2]));
+      update(partner[5], _mm512_extractf64x4_pd(a[2], 1));
+      update(partner[6], _mm512_castpd512_pd256(a[3]));
+      update(partner[7], _mm512_extractf64x4_pd(a[3], 1));
+      return;
+    }
+    for (unsigned l = 0; l < n; ++l) {
+      update(partner[l],
+             (l & 1) ? _mm512_extractf64x4_pd(a[l / 2], 1) : _mm512_castpd512_pd256(a[l / 2]));
     }
   }
   static I classes(M m, const std::uint8_t* p) {
