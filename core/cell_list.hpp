@@ -22,18 +22,25 @@ class CellList {
   // points within cellSize of p; the caller checks the distance).
   template <class Visit>
   void forEachNear(const Vec3& p, Visit&& visit) const {
-    std::array<std::uint32_t, 27> buckets;
+    std::array<std::uint32_t, 27> seen;
     int count = 0;
+    std::uint64_t seenBits = 0;  // bit (bucket % 64) of every bucket visited so far
     const long cx = cellCoord(p.x()), cy = cellCoord(p.y()), cz = cellCoord(p.z());
     for (long dz = -1; dz <= 1; ++dz)
       for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) buckets[count++] = bucketOf(cx + dx, cy + dy, cz + dz);
-    // Two neighbouring cells may share a bucket: visit each bucket once.
-    std::sort(buckets.begin(), buckets.end());
-    const auto end = std::unique(buckets.begin(), buckets.end());
-    for (auto b = buckets.begin(); b != end; ++b) {
-      for (std::uint32_t k = start_[*b]; k < start_[*b + 1]; ++k) visit(items_[k]);
-    }
+        for (long dx = -1; dx <= 1; ++dx) {
+          const std::uint32_t b = bucketOf(cx + dx, cy + dy, cz + dz);
+          // Two neighbouring cells may share a bucket (hash collision): visit it once. The
+          // bit test settles almost every bucket; only a set bit needs the list scan.
+          const std::uint64_t bit = std::uint64_t{1} << (b & 63);
+          if ((seenBits & bit) &&
+              std::find(seen.begin(), seen.begin() + count, b) != seen.begin() + count) {
+            continue;
+          }
+          seenBits |= bit;
+          seen[count++] = b;
+          for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) visit(items_[k]);
+        }
   }
 
  private:

@@ -41,8 +41,10 @@ const std::vector<UnbondedPairs::Pair>& UnbondedPairs::update(
 void UnbondedPairs::rebuild(const Model& model, const std::vector<Vec3>& position,
                             const std::vector<std::uint32_t>& damaged) {
   const double dx = model.material.dx;
-  // A quarter of dx: at the disk's 100 m/s and dt = 1e-7 s a particle moves dx/50 a step,
-  // so the list lasts ~6 steps for the fastest one; a larger skin lists more pairs.
+  // A quarter of dx: the disk's fragments (100 m/s, dt = 1e-7 s) move dx/50 a step, so the
+  // list lasts ~6 steps; in the milling scene ~15. Skins of 0.4 and 0.6 dx rebuilt 1.6 and
+  // 2.4 times less often there but made the run 16 and 25 % slower: the list grows with the
+  // cube of its radius and is tested every step.
   skin_ = 0.25 * dx;
   radius_ = shortRangeDistance(std::numeric_limits<double>::infinity(), dx) + skin_;
   const std::size_t n = position.size();
