@@ -40,7 +40,9 @@ add_library(propice_render STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/vtu_series.cpp)
 # VTK's headers are included as system headers so that -Werror applies to our code only.
 target_include_directories(propice_render SYSTEM PUBLIC ${VTK_INCLUDE_DIRS})
-target_link_libraries(propice_render PUBLIC propice_core ${VTK_LIBRARIES})
+# libpng for writing frames (frame_writer.cpp: its row filter can be chosen, VTK's cannot).
+find_package(PNG REQUIRED)
+target_link_libraries(propice_render PUBLIC propice_core ${VTK_LIBRARIES} PRIVATE PNG::PNG)
 target_compile_options(propice_render PRIVATE ${PROPICE_WARNINGS})
 vtk_module_autoinit(TARGETS propice_render MODULES ${VTK_LIBRARIES})
 

@@ -26,7 +26,7 @@ struct Image {
 class FrameWriter {
  public:
   // compressionLevel 0..9 (zlib): 1 saves ~6 ms per 1280x720 frame against zlib's default 6,
-  // for files ~25 % larger (docs/rendering.md).
+  // for files ~25 % larger (docs/rendering.md). Rows are not filtered (see encodePng).
   explicit FrameWriter(int compressionLevel = 1);
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
