@@ -533,16 +533,24 @@ void SceneView::Impl::updateChart(const Snapshot& s) {
   if (!options.showChart) return;
   const auto& h = s.loadHistory;
   const std::size_t total = h.size();
-  const std::size_t stride =
-      std::max<std::size_t>(1, (total + kMaxChartSamples - 1) / kMaxChartSamples);
   double tMax = std::max(s.time_s, total ? h.back().time_s : 0.0);
-  const bool ms = std::max(tMax, options.chartDuration_s) < 1.0;
+  // A rolling window starts at the first sample inside it; the whole history at 0.
+  const bool rolling = options.chartWindow_s > 0;
+  const double windowStart = rolling ? tMax - options.chartWindow_s : -1e300;
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(h.begin(), h.end(), windowStart,
+                       [](const LoadSample& a, double t) { return a.time_s < t; }) -
+      h.begin());
+  const std::size_t shown = total - first;
+  const std::size_t stride =
+      std::max<std::size_t>(1, (shown + kMaxChartSamples - 1) / kMaxChartSamples);
+  const bool ms = std::max(tMax, rolling ? 0.0 : options.chartDuration_s) < 1.0;
   const double tScale = ms ? 1e3 : 1.0;
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(ms ? "time [ms]" : "time [s]");
 
   std::vector<std::size_t> rows;
-  for (std::size_t i = 0; i < total; i += stride) rows.push_back(i);
-  if (total && rows.back() != total - 1) rows.push_back(total - 1);
+  for (std::size_t i = first; i < total; i += stride) rows.push_back(i);
+  if (shown && rows.back() != total - 1) rows.push_back(total - 1);
   loads->SetNumberOfRows(static_cast<vtkIdType>(rows.size()));
   auto* t = vtkFloatArray::SafeDownCast(loads->GetColumn(0));
   auto* fx = vtkFloatArray::SafeDownCast(loads->GetColumn(1));
@@ -591,9 +599,9 @@ void SceneView::Impl::updateChart(const Snapshot& s) {
   // at the right edge as the run advances.
   vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
   bottom->SetBehavior(vtkAxis::FIXED);
-  const double tFirst = total ? h.front().time_s : 0.0;
-  double lo = std::min(tFirst, s.time_s) * tScale;
-  double hi = std::max(tMax, options.chartDuration_s) * tScale;
+  const double tFirst = shown ? h[first].time_s : 0.0;
+  double lo = std::min(rolling ? std::max(windowStart, tFirst) : tFirst, s.time_s) * tScale;
+  double hi = (rolling ? tMax : std::max(tMax, options.chartDuration_s)) * tScale;
   if (hi - lo <= 0) hi = lo + 1e-3 * tScale;
   bottom->SetRange(lo, hi);
   chart->Update();
@@ -827,6 +835,11 @@ std::array<double, 2> SceneView::worldToPixel(const Vec3& world) const {
   double d[3];
   r->GetDisplayPoint(d);
   return {d[0], impl_->options.height - 1 - d[1]};
+}
+
+std::array<double, 2> SceneView::chartTimeAxis() const {
+  vtkAxis* bottom = impl_->chart->GetAxis(vtkAxis::BOTTOM);
+  return {bottom->GetMinimum(), bottom->GetMaximum()};
 }
 
 PixelRect SceneView::chartViewport() const {

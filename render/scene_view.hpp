@@ -33,6 +33,7 @@ struct ViewOptions {
   bool showChart = true;          // load chart strip at the bottom
   double chartFraction = 0.3;     // chart strip height / window height
   double chartDuration_s = 0;     // time axis end (the run's duration); 0: the current time
+  double chartWindow_s = 0;       // > 0: show only the last chartWindow_s of the history
   bool pointsAsSpheres = true;    // lit sphere impostors; false: flat round points
 };
 
@@ -78,6 +79,8 @@ class SceneView {
   std::array<double, 2> worldToPixel(const Vec3& world) const;
   // The chart strip in pixels (empty when the chart is off).
   PixelRect chartViewport() const;
+  // The chart's time axis after the last update, in its units (ms below 1 s, else s).
+  std::array<double, 2> chartTimeAxis() const;
   // Particles sent to VTK by the last update (after culling).
   std::size_t visibleParticleCount() const;
   // Lattice spacing estimated from the first snapshot [m].

@@ -879,6 +879,13 @@ struct Viewer::Impl {
     ImGui::SliderFloat("##window", &rollingWindow_s, hi * 1e-3f, hi, "%.2e s",
                        ImGuiSliderFlags_Logarithmic);
     ImGui::EndDisabled();
+    // The 3D view's chart strip follows the same window.
+    const double window = rollingWindow ? rollingWindow_s : 0.0;
+    if (view && viewOptions.chartWindow_s != window) {
+      viewOptions.chartWindow_s = window;
+      view->setOptions(viewOptions);
+      viewDirty = true;
+    }
     const char* names[6] = {"Fx [N]", "Fy [N]", "Fz [N]", "Mx [N m]", "My [N m]", "Mz [N m]"};
     const std::size_t total = loadSeries[0].size();
     std::size_t first = 0;

@@ -121,6 +121,23 @@ std::array<double, 3> meanColor(const Image& img, double cx, double cy, int r) {
   return sum;
 }
 
+// The chart's time axis: the run's duration by default, the last chartWindow_s (the GUI's
+// rolling window) when one is set.
+TEST_F(RenderTest, ChartTimeAxisSpansTheRunOrTheRollingWindow) {
+  OffscreenContext context(320, 240);
+  const Snapshot snap = blockSnapshot();  // samples every 0.1 ms up to 4 ms, t = 4 ms
+  SceneView whole({cubeMesh(0.1, 2)}, sideOptions(320, 240));
+  whole.update(snap, OverlayText{});
+  EXPECT_NEAR(whole.chartTimeAxis()[0], 0.0, 1e-9);
+  EXPECT_NEAR(whole.chartTimeAxis()[1], 5.0, 1e-9);  // chartDuration_s = 5 ms
+  ViewOptions o = sideOptions(320, 240);
+  o.chartWindow_s = 1e-3;
+  SceneView rolling({cubeMesh(0.1, 2)}, o);
+  rolling.update(snap, OverlayText{});
+  EXPECT_NEAR(rolling.chartTimeAxis()[0], 3.0, 1e-6);
+  EXPECT_NEAR(rolling.chartTimeAxis()[1], 4.0, 1e-6);
+}
+
 TEST(ParticleCulling, LatticeSpacingAndSurfaceOfACube) {
   std::vector<float> positions;
   for (int k = 0; k < 5; ++k)
