@@ -136,7 +136,7 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
   registry.add(inspect, [inspectScene, inspectOverrides] {
     const Scene scene = loadScene(*inspectScene, *inspectOverrides);
     const auto model = buildModel(scene);
-    std::cout << modelFigures(*model, omp_get_max_threads()).dump(2) << "\n";
+    std::cout << modelFigures(*model, steppingThreads(*model)).dump(2) << "\n";
     return 0;
   });
 #ifdef PROPICE_WITH_RENDER

@@ -4,8 +4,10 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <string>
 
 #include "app/commands.hpp"
 #include "core/errors.hpp"
@@ -14,7 +16,8 @@ int main(int argc, char** argv) {
   CLI::App cli{"propice: a rigid propeller milling peridynamic ice"};
   cli.require_subcommand(1);
   int threads = 0;
-  cli.add_option("--threads", threads, "OpenMP threads (default: all cores)")
+  cli.add_option("--threads", threads,
+                 "OpenMP threads (default: by model size, one per 200 k bonds, up to all cores)")
       ->check(CLI::Range(1, 1024));
   propice::app::CommandRegistry registry;
   propice::app::registerCommands(cli, registry);
@@ -23,7 +26,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return cli.exit(e) == 0 ? 0 : propice::kExitBadInput;
   }
-  if (threads > 0) omp_set_num_threads(threads);
+  if (threads > 0) {
+    omp_set_num_threads(threads);  // this thread's kernels (bench)
+    // and the simulation worker's thread, which reads the request from here
+    setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  }
   try {
     return registry.runSelected();
   } catch (const propice::InputError& e) {

@@ -30,7 +30,7 @@ void printCostEstimate(const Model& model, int threads) {
 
 int runModel(const std::shared_ptr<const Model>& model, const RunOptions& options,
              std::vector<std::unique_ptr<SnapshotExporter>>& exporters, RunResult* result) {
-  const int threads = omp_get_max_threads();
+  const int threads = steppingThreads(*model, options.threads);
   std::filesystem::create_directories(options.outDir);
   if (!options.quiet) printCostEstimate(*model, threads);
 
@@ -46,6 +46,7 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
   }
   WorkerOptions wo;
   wo.publishEverySim_s = publishEvery;
+  wo.threads = threads;
   // Without exporters, snapshots are only the first and last state: nothing waits on them.
   SnapshotQueue queue(3);
   std::size_t samplesWritten = 0;

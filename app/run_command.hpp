@@ -14,7 +14,7 @@ struct RunOptions {
   std::string scenePath;
   std::string outDir = "out";
   std::vector<std::string> overrides;
-  int threads = 0;  // 0: OpenMP's default
+  int threads = 0;  // stepping threads; 0: steppingThreads' choice
   bool quiet = false;
 };
 

@@ -4,7 +4,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -149,10 +151,21 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
   return model;
 }
 
+int steppingThreads(const Model& model, int requested) {
+  if (requested > 0) return requested;
+  const int available = omp_get_max_threads();
+  const char* env = std::getenv("OMP_NUM_THREADS");
+  if (env && *env) return available;
+  const auto wanted = static_cast<int>(
+      std::min<std::size_t>(1024, (model.bonds.size() + kBondsPerThread - 1) / kBondsPerThread));
+  return std::clamp(wanted, 1, std::max(1, available));
+}
+
 CostEstimate estimateCost(const Model& model, int threads) {
-  // Bond updates per second per thread on the reference machine (2-core Debian 12 VM),
-  // measured with `propice bench`; docs/performance.md keeps the figure current.
-  constexpr double kRatePerThread = 6.5e7;
+  // Stored-bond updates per second per thread for whole steps (bonds, contact, integration)
+  // on the reference machine (2-core Debian 12 VM): one revolution of the default milling
+  // scene, 3.9e9 updates in 30 s on 1 thread (docs/performance.md keeps it current).
+  constexpr double kRatePerThread = 1.3e8;
   CostEstimate c;
   c.particles = model.particleCount();
   c.bonds = model.bonds.size();

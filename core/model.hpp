@@ -40,6 +40,15 @@ double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::s
 // the bound, a body overlapping the ice at t = 0, ...).
 std::shared_ptr<const Model> buildModel(const Scene& scene);
 
+// The OpenMP threads to step `model` with: `requested` when > 0, else OMP_NUM_THREADS's
+// count when that is set (the user's choice; `propice --threads N` sets it), else one thread
+// per kBondsPerThread stored bonds, between 1 and the cores OpenMP sees. Below that size the
+// fork/join and barrier cost of a step's parallel regions eats the split: the default milling
+// scene (86 k bonds) steps as fast on 1 thread as on 2, and the second core is then free for
+// the renderer (docs/performance.md).
+constexpr std::size_t kBondsPerThread = 200000;
+int steppingThreads(const Model& model, int requested = 0);
+
 // The cost a run will have, shown before it starts.
 struct CostEstimate {
   std::size_t particles = 0;

@@ -1,6 +1,8 @@
 // The worker thread's loop: commands, steps, snapshots, pacing.
 #include "core/worker.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 
 #include "core/snapshot_builder.hpp"
@@ -22,6 +24,7 @@ SimulationWorker::SimulationWorker(std::shared_ptr<const Model> model, SnapshotS
       observer_(std::move(observer)),
       state_(makeInitialState(*model_)) {
   running_ = options_.startRunning;
+  threads_ = steppingThreads(*model_, options_.threads);
 }
 
 SimulationWorker::~SimulationWorker() {
@@ -88,6 +91,7 @@ void SimulationWorker::publish(const RunStats& stats) {
 }
 
 void SimulationWorker::loop() {
+  omp_set_num_threads(threads_);
   publish({});
   double lastPublishSim = state_.time;
   auto lastPublishWall = Clock::now();

@@ -30,6 +30,7 @@ struct WorkerOptions {
   double publishEverySim_s = 0;   // publish when this much simulated time has passed
   double publishEveryWall_s = 0;  // and/or when this much wall time has passed
   double speedLimit = 0;          // simulated seconds per wall second, 0 = unlimited
+  int threads = 0;                // OpenMP threads for stepping; 0: steppingThreads' choice
 };
 
 // Called on the worker thread after every step, with the state read-only (CSV rows,
@@ -56,6 +57,8 @@ class SimulationWorker {
   bool running() const { return running_.load(); }
   bool finished() const { return finished_.load(); }
   double stepsPerSecond() const { return stepsPerSecond_.load(); }
+  // The OpenMP threads the worker steps with (set in its own thread: ICVs are per thread).
+  int threads() const { return threads_; }
   // The live state; read it only after join() (the thread owns it while running).
   const State& finalState() const { return state_; }
   const Model& model() const { return *model_; }
@@ -71,6 +74,7 @@ class SimulationWorker {
   StepObserver observer_;
   State state_;
   std::thread thread_;
+  int threads_ = 1;
   std::mutex commandMutex_;
   std::vector<Command> commands_;
   long pendingSteps_ = 0;

@@ -67,13 +67,18 @@ struct Session {
   Scene scene;
   std::shared_ptr<const Model> model;
   CostEstimate cost;
+  int threads = 1;
   LatestSnapshot mailbox;
   std::unique_ptr<SimulationWorker> worker;
 
   Session(Scene s, std::shared_ptr<const Model> m, bool run)
       : scene(std::move(s)), model(std::move(m)) {
-    cost = estimateCost(*model, omp_get_max_threads());
+    // As the batch tool: OMP_NUM_THREADS when set, else by model size (a small scene steps
+    // on one thread and leaves the other core to the renderer).
+    threads = steppingThreads(*model);
+    cost = estimateCost(*model, threads);
     WorkerOptions wo;
+    wo.threads = threads;
     wo.startRunning = run;
     wo.stopAtEnd = false;  // the viewer pauses at the end; the user may go on
     wo.publishEveryWall_s = kPublishEvery_s;
@@ -847,7 +852,7 @@ struct Viewer::Impl {
       ImGui::EndTable();
     }
     ImGui::TextDisabled("at %s bond updates/s (%d threads)", count(c.assumedRate).c_str(),
-                        omp_get_max_threads());
+                        session->threads);
   }
 
   void rebuildLoadSeries() {
@@ -1300,7 +1305,7 @@ int Viewer::run() {
             m.frames - benchFrames, static_cast<double>(m.frames - benchFrames) / seconds,
             static_cast<double>(m.sceneRenders - benchRenders) / seconds,
             static_cast<unsigned long long>(steps), stepsPerSecond,
-            stepsPerSecond * static_cast<double>(m.session->cost.bonds), omp_get_max_threads(),
+            stepsPerSecond * static_cast<double>(m.session->cost.bonds), m.session->threads,
             1e3 * (m.updateSeconds - benchUpdateSeconds) /
                 static_cast<double>(std::max(1L, m.viewUpdates - benchUpdates)),
             1e3 * (m.renderSeconds - benchRenderSeconds) /
