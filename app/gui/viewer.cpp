@@ -870,11 +870,28 @@ struct Viewer::Impl {
     loadSeriesDirty = false;
   }
 
+  // One revolution, or a quarter of the run for a scene without rotation.
+  double defaultRollingWindow() const {
+    const double n = session->rotationRate();
+    return n != 0 ? 1 / std::abs(n) : session->duration_s() / 4;
+  }
+
+  // The 3D view's chart strip follows the Loads tab's window (set or not, tab open or not).
+  void syncChartWindow() {
+    if (!session || !view) return;
+    if (rollingWindow_s <= 0) rollingWindow_s = static_cast<float>(defaultRollingWindow());
+    const double window = rollingWindow ? rollingWindow_s : 0.0;
+    if (viewOptions.chartWindow_s != window) {
+      viewOptions.chartWindow_s = window;
+      view->setOptions(viewOptions);
+      viewDirty = true;
+    }
+  }
+
   void drawLoads() {
     if (!session) return;
     if (loadSeriesDirty) rebuildLoadSeries();
-    const double n = session->rotationRate();
-    const double defaultWindow = n != 0 ? 1 / std::abs(n) : session->duration_s() / 4;
+    const double defaultWindow = defaultRollingWindow();
     if (rollingWindow_s <= 0) rollingWindow_s = static_cast<float>(defaultWindow);
     ImGui::Checkbox("Rolling window", &rollingWindow);
     ImGui::SameLine();
@@ -884,13 +901,6 @@ struct Viewer::Impl {
     ImGui::SliderFloat("##window", &rollingWindow_s, hi * 1e-3f, hi, "%.2e s",
                        ImGuiSliderFlags_Logarithmic);
     ImGui::EndDisabled();
-    // The 3D view's chart strip follows the same window.
-    const double window = rollingWindow ? rollingWindow_s : 0.0;
-    if (view && viewOptions.chartWindow_s != window) {
-      viewOptions.chartWindow_s = window;
-      view->setOptions(viewOptions);
-      viewDirty = true;
-    }
     const char* names[6] = {"Fx [N]", "Fy [N]", "Fz [N]", "Mx [N m]", "My [N m]", "Mz [N m]"};
     const std::size_t total = loadSeries[0].size();
     std::size_t first = 0;
@@ -1151,6 +1161,7 @@ struct Viewer::Impl {
     if (rect.width != lastRect.width || rect.height != lastRect.height) renderDirty = true;
     lastRect = rect;
     window.setSceneViewport(rect);
+    syncChartWindow();
     const OverlayText text = overlay();
     if (text.status != lastOverlayStatus) {
       viewDirty = true;
