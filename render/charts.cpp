@@ -180,7 +180,9 @@ Image drawChart(const ChartSpec& spec, RenderContext& context) {
     if (x.empty()) continue;
     tables.push_back(makeTable(x, y, s.name));
     vtkSmartPointer<vtkPlotPoints> plot;
-    if (s.style == ChartSeries::Style::Points) {
+    // A line of one point (the others off a log axis) is drawn as a marker: vtkPlotLine
+    // would print "Attempted to paint a line with <2 points" and draw nothing.
+    if (s.style == ChartSeries::Style::Points || x.size() < 2) {
       auto labelled = vtkSmartPointer<LabelledPoints>::New();
       if (!s.labels.empty()) {
         labelled->labels = labels;
