@@ -81,8 +81,10 @@ struct HertzFit {
 // Indentation d is measured from the top lattice layer (z = -dx/2); the fit of F^{2/3}
 // against d over the upper 70 % of the stroke gives K and d0 (d0 absorbs where the PD
 // surface "is", which is uncertain by about dx/2).
-HertzFit runHertz(double dx, double width, double height) {
-  const auto model = test::modelFromToml(hertzScene(dx, width, height));
+HertzFit runHertz(double dx, double width, double height, const std::string& change) {
+  std::vector<std::string> overrides;
+  if (!change.empty()) overrides.push_back(change);
+  const auto model = test::modelFromToml(hertzScene(dx, width, height), overrides);
   State state = makeInitialState(*model);
   while (static_cast<long>(state.step) < model->time.steps) step(*model, state);
   HertzFit fit;
@@ -117,23 +119,26 @@ HertzFit runHertz(double dx, double width, double height) {
 }
 
 // The tests of one process share the runs.
-const HertzFit& hertzRun(double dx, double width = 0.024, double height = 0.012) {
+// `change` is one scene override ("key=value"), or "".
+const HertzFit& hertzRun(double dx, double width = 0.024, double height = 0.012,
+                         const std::string& change = "") {
   struct Entry {
     double dx, width, height;
+    std::string change;
     HertzFit fit;
   };
   static std::vector<Entry> cache;
   for (const Entry& e : cache) {
-    if (e.dx == dx && e.width == width && e.height == height) return e.fit;
+    if (e.dx == dx && e.width == width && e.height == height && e.change == change) return e.fit;
   }
-  cache.push_back({dx, width, height, runHertz(dx, width, height)});
+  cache.push_back({dx, width, height, change, runHertz(dx, width, height, change)});
   const HertzFit& fit = cache.back().fit;
   const double kH = hertzStiffness(kE / (1 - kNu * kNu));
   std::printf(
-      "hertz %.0f x %.0f x %.0f mm, dx = %.3g mm: K = %.4g, K/K_Hertz = %.4f, d0 = %.3g mm, "
+      "hertz %.0f x %.0f x %.0f mm, dx = %.3g mm %s: K = %.4g, K/K_Hertz = %.4f, d0 = %.3g mm, "
       "energy gained / work = %.4f, momentum residual %.2g\n",
-      width * 1e3, width * 1e3, height * 1e3, dx * 1e3, fit.stiffness, fit.stiffness / kH,
-      fit.offset * 1e3, fit.energyRatio, fit.momentumResidual);
+      width * 1e3, width * 1e3, height * 1e3, dx * 1e3, change.c_str(), fit.stiffness,
+      fit.stiffness / kH, fit.offset * 1e3, fit.energyRatio, fit.momentumResidual);
   for (std::size_t k = 0; k < fit.curve.size(); k += 6) {
     if (fit.curve[k].second <= 0) continue;
     std::printf("  d = %.4f mm  F = %.4g N  fit %.4g N\n", fit.curve[k].first * 1e3,
@@ -327,4 +332,37 @@ TEST(ValidationBalance, MomentumAndEnergyInAContactRun) {
   EXPECT_NEAR(fine.energyRatio, 1.0, 0.04);
   EXPECT_LT(std::abs(fine.energyRatio - 1), std::abs(coarse.energyRatio - 1))
       << "the energy error does not shrink with dx (and dt)";
+}
+
+// The study behind the numbers above (docs/validation.md, "Hertz contact"): K/K_Hertz for
+// three blocks and dx = 1.5 .. 0.25 mm, a finer sphere and the sphere's pole over a particle
+// instead of between four. About 25 min of CPU; disabled, run it with
+// propice_tests --gtest_also_run_disabled_tests --gtest_filter='ValidationHertzStudy.*'
+TEST(ValidationHertzStudy, DISABLED_BlockSizeAndSpacing) {
+  struct Case {
+    double dx, width, height;
+    std::string change = "";
+  };
+  const std::vector<Case> cases = {
+      {1.0e-3, 0.024, 0.012},
+      {0.75e-3, 0.024, 0.012},
+      {0.5e-3, 0.024, 0.012},
+      {0.375e-3, 0.024, 0.012},
+      {0.25e-3, 0.024, 0.012},
+      {1.5e-3, 0.048, 0.024},
+      {1.0e-3, 0.048, 0.024},
+      {0.75e-3, 0.048, 0.024},
+      {0.5e-3, 0.048, 0.024},
+      {0.375e-3, 0.048, 0.024},
+      {1.5e-3, 0.096, 0.048},
+      {1.0e-3, 0.096, 0.048},
+      {0.75e-3, 0.024, 0.012, "body.resolution=192"},
+      {1.0e-3, 0.024, 0.012, "body.center=[0.0005, 0.0005, 0.01]"},
+      {1.0e-3, 0.048, 0.024, "body.center=[0.0005, 0.0005, 0.01]"},
+      {0.75e-3, 0.024, 0.012, "body.center=[0.000375, 0.000375, 0.01]"},
+      {0.5e-3, 0.024, 0.012, "body.center=[0.00025, 0.00025, 0.01]"}};
+  for (const Case& c : cases) {
+    const HertzFit& fit = hertzRun(c.dx, c.width, c.height, c.change);
+    EXPECT_GT(fit.stiffness, 0);
+  }
 }
