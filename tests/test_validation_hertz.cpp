@@ -244,7 +244,8 @@ double indentationModulus(const Tensor4& C) {
 // times the continuum values. Along a lattice axis E is 2 % low
 // (Pmb.StaticUniaxialStretchRecoversYoungsModulus), but the indentation modulus on a cube face
 // is 7.5 % above E*. At a fixed m this does not change with dx: the limit dx -> 0 of the PD
-// block is a local solid with these constants, whose Hertz stiffness is K_lat = 1.075 K_H.
+// block should be a local solid with these constants, whose Hertz stiffness is K_lat =
+// 1.075 K_H.
 TEST(ValidationHertz, LatticeIndentationModulus) {
   Tensor4 C;
   latticeTensor(C);
@@ -270,15 +271,16 @@ TEST(ValidationHertz, LatticeIndentationModulus) {
 // mm over the fit). At a fixed dx the block stiffens the response by about 1 + b / h (h = free
 // thickness; b = 2.0 mm fits blocks with h = 9, 21 and 45 mm at dx = 1 mm to 0.1 %), so two runs
 // at dx = 1 mm, h = 9 and 21 mm, give the half-space value K_inf(1 mm) and the block factor f =
-// K(h = 9) / K_inf, taken as the same at every dx (the 9 / 21 mm ratio is 1.120, 1.124 and
-// 1.140 at dx = 1, 0.75 and 0.5 mm). K_inf(dx) = K(dx) / f rises as the soft skin (one horizon
-// thick, not small against a) fades: 0.855, 0.911, 0.962 K_H at dx = 1, 0.75, 0.5 mm; the line
-// through the three extrapolates to K_0 = 1.07 K_H at dx = 0. The 48 x 48 x 24 mm block gives
-// 0.855, 0.906, 0.944 and K_0 = 1.03 K_H: the runs scatter by 1-2 % (the discrete contact) and
-// this dx range (a / dx <= 4.4) does not tell K_H from the lattice's own K_lat = 1.075 K_H.
+// K(h = 9) / K_inf, taken as the same at every dx (the 9 / 21 mm ratio is 1.120, 1.124, 1.140
+// and 1.144 at dx = 1, 0.75, 0.5 and 0.375 mm). K_inf(dx) = K(dx) / f rises as the soft skin (one
+// horizon thick, not small against a) fades: 0.855, 0.911, 0.962 K_H at dx = 1, 0.75, 0.5 mm; the
+// line through the three extrapolates to K_0 = 1.07 K_H at dx = 0. The 48 x 48 x 24 mm block gives
+// 0.855, 0.906, 0.944 and K_0 = 1.03 K_H; extrapolating each block to dx = 0 first and then in
+// 1 / h gives 0.98-1.01 K_H (the drift of the ratio above). So the measured limit is 0.98-1.07
+// K_H, and these runs do not tell K_H from the lattice's own K_lat = 1.075 K_H.
 // Tolerances: f in 1.1-1.35 (1.23); K_inf rising with each refinement; K_inf(0.5 mm) within
 // 8 % below K_H (3.8 %; 5.6 % from the larger block); K_0 between 0.95 K_H and 1.05 K_lat (the
-// two blocks give 1.03 and 1.07 K_H). About 20 s of CPU (10 s on 2 idle cores).
+// two blocks give 1.03 and 1.07 K_H). About 20 s of CPU: 20 s wall at load 2.4 on the shared VM.
 TEST(ValidationHertz, SphereIndentationConvergesToHertzWithDx) {
   Tensor4 C;
   latticeTensor(C);
