@@ -280,7 +280,8 @@ TEST(ValidationHertz, LatticeIndentationModulus) {
 // K_H, and these runs do not tell K_H from the lattice's own K_lat = 1.075 K_H.
 // Tolerances: f in 1.1-1.35 (1.23); K_inf rising with each refinement; K_inf(0.5 mm) within
 // 8 % below K_H (3.8 %; 5.6 % from the larger block); K_0 between 0.95 K_H and 1.05 K_lat (the
-// two blocks give 1.03 and 1.07 K_H). About 20 s of CPU: 20 s wall at load 2.4 on the shared VM.
+// two blocks give 1.03 and 1.07 K_H). About 20 s of CPU; 20-40 s wall on the shared VM (39 s in
+// ctest -j2).
 TEST(ValidationHertz, SphereIndentationConvergesToHertzWithDx) {
   Tensor4 C;
   latticeTensor(C);
