@@ -269,7 +269,7 @@ TEST(ValidationHertz, LatticeIndentationModulus) {
 // Convergence with dx, with the finite block taken out (docs/validation.md, "Hertz contact").
 // Block 24 x 24 x 12 mm, 9 mm free above the held base (contact radius a = sqrt(R d) = 1.2-2.2
 // mm over the fit). At a fixed dx the block stiffens the response by about 1 + b / h (h = free
-// thickness; b = 2.0 mm fits blocks with h = 9, 21 and 45 mm at dx = 1 mm to 0.1 %), so two runs
+// thickness; b = 2.0 mm from h = 9 and 21 mm predicts h = 45 mm to 0.5 % at dx = 1 mm), so two runs
 // at dx = 1 mm, h = 9 and 21 mm, give the half-space value K_inf(1 mm) and the block factor f =
 // K(h = 9) / K_inf, taken as the same at every dx (the 9 / 21 mm ratio is 1.120, 1.124, 1.140
 // and 1.144 at dx = 1, 0.75, 0.5 and 0.375 mm). K_inf(dx) = K(dx) / f rises as the soft skin (one
