@@ -1,7 +1,10 @@
 // Scene files: strict keys, clear errors for malformed or physically invalid input.
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "core/errors.hpp"
 #include "test_support.hpp"
@@ -93,5 +96,24 @@ TEST(Scene, ShippedScenesLoad) {
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(buildModel(loadScene(entry.path().string())));
+  }
+}
+
+// The stepping-thread choice: an explicit request wins, then OMP_NUM_THREADS, then one thread
+// per kBondsPerThread bonds (a small model steps on one thread).
+TEST(Model, SteppingThreadsFollowRequestEnvironmentAndSize) {
+  const auto model = test::modelFromToml(kValid);
+  ASSERT_LT(model->bonds.size(), kBondsPerThread);
+  const char* saved = std::getenv("OMP_NUM_THREADS");
+  const std::string keep = saved ? saved : "";
+  unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(steppingThreads(*model), 1);
+  EXPECT_EQ(steppingThreads(*model, 3), 3);
+  setenv("OMP_NUM_THREADS", "2", 1);
+  EXPECT_EQ(steppingThreads(*model), omp_get_max_threads());
+  if (saved) {
+    setenv("OMP_NUM_THREADS", keep.c_str(), 1);
+  } else {
+    unsetenv("OMP_NUM_THREADS");
   }
 }
