@@ -3,8 +3,9 @@
 // lattice's x-fastest order that is `horizon` whole x-y planes. Sorting the lattice axes by
 // their cell count (fewest cells fastest) makes the slowest axis the longest one, so that
 // working set is a few slices of the block's smallest cross-section: 3.3 MB -> 0.17 MB for
-// the 74 mm x 2.5 mm disk, which then fits in L2. The order stays lexicographic, so thread
-// blocks of consecutive rows are slabs with thin halos.
+// the 74 mm x 2.5 mm disk, which then fits in L2 (measured: 3 % faster; the loop is compute-
+// rather than memory-bound). The order stays lexicographic, so thread blocks of consecutive
+// rows are slabs with thin halos.
 #pragma once
 #include <cstdint>
 #include <vector>
