@@ -241,6 +241,14 @@ int runBench(const BenchArgs& args) {
         computeForcesFast(*model, s, model->scene.precision, RowPassChoice::Generic);
       },
       repeats);
+  const bool stencil = usesLatticeStencil(*model);
+  const double rows = stencil ? timeKernel(
+                                    [&](State& s) {
+                                      computeForcesFast(*model, s, model->scene.precision,
+                                                        RowPassChoice::Best, BondLayout::Rows);
+                                    },
+                                    repeats)
+                              : fast;
   const double reference =
       timeKernel([&](State& s) { computeForcesReference(*model, s); }, std::max(5, repeats / 4));
 
@@ -258,8 +266,13 @@ int runBench(const BenchArgs& args) {
       "force kernel per call: fast %.3f ms (%.3e bonds/s), reference %.3f ms (%.3e "
       "bonds/s), speed-up %.2fx\n",
       1e3 * fast, bonds / fast, 1e3 * reference, bonds / reference, reference / fast);
-  std::printf("row pass: %s; the generic row pass %.3f ms per call (%.2fx the time)\n",
-              rowPassInstructionSet(), 1e3 * generic, generic / fast);
+  std::printf("bond loop: %s, %s; the generic pass %.3f ms per call (%.2fx the time)\n",
+              stencil ? "lattice stencil" : "partner-list rows", rowPassInstructionSet(),
+              1e3 * generic, generic / fast);
+  if (stencil) {
+    std::printf("partner-list rows on the same state: %.3f ms per call (%.2fx the stencil's)\n",
+                1e3 * rows, rows / fast);
+  }
   std::printf(
       "peak RSS: %.1f MB, %.0f bytes/particle (%.0f bytes/particle above the %.1f MB "
       "before set-up)\n",
@@ -271,7 +284,7 @@ int runBench(const BenchArgs& args) {
           << " bonds=" << static_cast<long>(bonds) << " steps=" << steps
           << " ms_per_step=" << 1e3 * perStep << " bond_updates_per_s=" << bonds / perStep
           << " kernel_ms=" << 1e3 * fast << " generic_kernel_ms=" << 1e3 * generic
-          << " reference_kernel_ms=" << 1e3 * reference
+          << " rows_kernel_ms=" << 1e3 * rows << " reference_kernel_ms=" << 1e3 * reference
           << " bytes_per_particle=" << static_cast<double>(peak) / n;
 
   if (args.lammps) {

@@ -11,14 +11,11 @@ std::vector<std::uint32_t> localityOrder(const std::vector<Vec3>& points, double
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   if (points.empty()) return order;
-  Vec3 lo = points[0], hi = points[0];
-  for (const Vec3& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  const Bounds3 bounds = boundsOf(points);
+  const Vec3& lo = bounds.lo;
   // Axes from slowest (most cells) to fastest (fewest); ties keep z, y, x as the lattice.
   std::array<int, 3> axes = {2, 1, 0};
-  const Vec3 span = hi - lo;
+  const Vec3 span = bounds.span();
   std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return span[a] > span[b]; });
   // Integer cell coordinates, so that points of one lattice plane compare equal exactly.
   std::vector<std::array<long, 3>> key(points.size());

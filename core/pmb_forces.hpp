@@ -29,9 +29,15 @@ Vec3 computeForcesReference(const Model& model, State& state);
 // in float (positions relative to the block centre) and accumulates forces in float.
 // `rowPass` picks the bond loop's inner kernel (core/pmb_row_pass.hpp): the best this CPU
 // runs (AVX-512 where it has it) or the generic one, which tests compare it against.
+// `layout` picks how bonds are walked: the lattice stencil (core/stencil_bond_loop.hpp)
+// wherever the model's bonds are one, else the partner-list rows; or the rows always.
 enum class RowPassChoice { Best, Generic };
+enum class BondLayout { Best, Rows };
 Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
-                       RowPassChoice rowPass = RowPassChoice::Best);
+                       RowPassChoice rowPass = RowPassChoice::Best,
+                       BondLayout layout = BondLayout::Best);
+// Whether computeForcesFast with BondLayout::Best walks `model`'s bonds as a lattice stencil.
+bool usesLatticeStencil(const Model& model);
 
 // One bond's force on particle i [N] for current separation d = x_j - x_i, reference length
 // r0 and partial-volume factor beta; `stretch` receives s. Shared by the kernel and tests.

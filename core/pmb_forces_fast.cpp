@@ -1,5 +1,8 @@
 // The fast PMB kernel: the reference kernel's physics (pmb_forces.cpp) with the memory
-// traffic cut down. Per step it
+// traffic cut down. Two bond loops share the rest of the step: on a lattice whose bonds are
+// every pair within the horizon, the stencil loop (stencil_bond_loop.hpp: contiguous
+// partners, no gathers); otherwise, or with BondLayout::Rows, the partner-list rows below.
+// Per step the rows loop
 //   1. packs positions and s0 into 32-byte (double) or 16-byte (float) records, so one
 //      aligned load gives a partner's x, y, z and s0;
 //   2. runs the bond loop with per-class constants (c beta V^2, 1/|xi|, contact distance)
@@ -26,6 +29,7 @@
 
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
+#include "core/stencil_bond_loop.hpp"
 #include "core/unbonded_pairs.hpp"
 
 namespace propice {
@@ -63,6 +67,9 @@ struct FastKernelScratch::Data {
   Buffers<float> f;
   std::vector<ThreadLists> lists;
   UnbondedPairs unbonded;  // unbonded short-range candidates
+  // The lattice stencil's bond loop, when the model's bonds are one (else nullptr).
+  std::unique_ptr<StencilBondLoop<double>> stencilDouble;
+  std::unique_ptr<StencilBondLoop<float>> stencilFloat;
 };
 
 FastKernelScratch::FastKernelScratch() = default;
@@ -81,6 +88,14 @@ constexpr double kNearZero = 2.2204e-16;  // LAMMPS NEAR_ZERO
 
 template <class T>
 Buffers<T>& buffersOf(FastKernelScratch::Data& s);
+template <class T>
+std::unique_ptr<StencilBondLoop<T>>& stencilOf(FastKernelScratch::Data& s) {
+  if constexpr (std::is_same_v<T, float>) {
+    return s.stencilFloat;
+  } else {
+    return s.stencilDouble;
+  }
+}
 template <>
 Buffers<double>& buffersOf<double>(FastKernelScratch::Data& s) {
   return s.d;
@@ -121,6 +136,8 @@ void allocate(const Model& model, FastKernelScratch::Data& s) {
     const T fields[kClassFields] = {k.r0, k.inverse, k.cbv2, k.energy, k.contact};
     for (int f = 0; f < kClassFields; ++f) b.classTable[f * kClassTableSize + c] = fields[f];
   }
+  const Vec3 origin = std::is_same_v<T, float> ? s.origin : Vec3::Zero();
+  stencilOf<T>(s) = StencilBondLoop<T>::create(model, s.threads, origin, b.classes);
 }
 
 FastKernelScratch::Data& prepare(const Model& model, State& state, Precision precision,
@@ -169,14 +186,7 @@ FastKernelScratch::Data& prepare(const Model& model, State& state, Precision pre
     }
     s.haloEnd[t] = end;
   }
-  if (n > 0) {
-    Vec3 lo = model.reference[0], hi = model.reference[0];
-    for (const Vec3& p : model.reference) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    s.origin = 0.5 * (lo + hi);
-  }
+  if (n > 0) s.origin = boundsOf(model.reference).center();
   if (precision == Precision::Float) {
     allocate<float>(model, s);
   } else {
@@ -314,17 +324,66 @@ const std::uint8_t* updateActiveRegion(const Model& model, State& state, int thr
   return evaluated == n ? nullptr : rows;
 }
 
+// The partner-list bond loop of one thread of the force region (it holds barriers): packs
+// its rows, runs them, merges the lower threads' halos and writes State::force and s0.
 template <class T>
-Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassChoice choice) {
+void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data& s,
+                const std::uint8_t* rowActive, RowPassChoice choice, ThreadLists& lists,
+                double& elastic, double& repulsion) {
   Buffers<T>& b = buffersOf<T>(s);
   const PmbMaterial& mat = model.material;
-  const std::size_t n = model.particleCount();
   const bool shortRange = model.scene.ice.shortRange;
   const double alpha = mat.alpha;
   const double s00 = mat.criticalStretch;
   const bool trackFloor = alpha > 0;
   const Vec3 origin = std::is_same_v<T, float> ? s.origin : Vec3::Zero();
   const T infinity = std::numeric_limits<T>::infinity();
+  const std::uint32_t begin = s.rowBegin[t], end = s.rowBegin[t + 1];
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const Vec3 p = state.position[i] - origin;
+    b.position[i] = {{static_cast<T>(p.x()), static_cast<T>(p.y()), static_cast<T>(p.z()),
+                      static_cast<T>(state.stretchLimit[i])}};
+    b.accumulator[i] = {{0, 0, 0, infinity}};
+  }
+  std::vector<Packed4<T>>& halo = b.halo[static_cast<std::size_t>(t)];
+  std::fill(halo.begin(), halo.end(), Packed4<T>{{0, 0, 0, infinity}});
+#pragma omp barrier
+  RowSums sums;
+  bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange, rowActive,
+              choice, b.breaking[static_cast<std::size_t>(t)], lists, sums);
+  elastic += sums.elastic;
+  repulsion += sums.repulsion;
+#pragma omp barrier
+  // Each thread adds the lower threads' halos into its own rows, in thread order.
+  for (int u = 0; u < t; ++u) {
+    const std::uint32_t hb = s.rowBegin[u + 1], he = s.haloEnd[u];
+    const std::uint32_t lo = std::max(hb, begin), hi = std::min(he, end);
+    const Packed4<T>* h = b.halo[static_cast<std::size_t>(u)].data();
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      Packed4<T>& a = b.accumulator[i];
+      const Packed4<T>& g = h[i - hb];
+      a.v[0] += g.v[0];
+      a.v[1] += g.v[1];
+      a.v[2] += g.v[2];
+      a.v[3] = std::min(a.v[3], g.v[3]);
+    }
+  }
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const Packed4<T>& a = b.accumulator[i];
+    state.force[i] = Vec3(a.v[0], a.v[1], a.v[2]);
+    // Particles with no intact bond keep their last limit.
+    if (trackFloor && a.v[3] < infinity) {
+      state.stretchLimit[i] = s00 - alpha * static_cast<double>(a.v[3]);
+    }
+  }
+}
+
+template <class T>
+Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassChoice choice,
+         BondLayout layout) {
+  const PmbMaterial& mat = model.material;
+  const std::size_t n = model.particleCount();
+  const bool shortRange = model.scene.ice.shortRange;
   const double srStiffness = 15.0 * mat.micromodulus * mat.volume * mat.volume / mat.horizon;
 
   // Unbonded pairs can only come close where bonds have broken.
@@ -336,51 +395,21 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
   const std::vector<UnbondedPairs::Pair>* unbonded =
       shortRange && !damaged.empty() ? &s.unbonded.update(model, state.position, damaged) : nullptr;
   const std::uint8_t* rowActive = updateActiveRegion(model, state, s.threads);
+  StencilBondLoop<T>* stencil = layout == BondLayout::Best ? stencilOf<T>(s).get() : nullptr;
+  if (stencil) stencil->beforeEvaluation(model, state, rowActive != nullptr);
 
   double elastic = 0, repulsion = 0;
 #pragma omp parallel num_threads(s.threads) reduction(+ : elastic, repulsion)
   {
     const int t = omp_get_thread_num();
-    const std::uint32_t begin = s.rowBegin[t], end = s.rowBegin[t + 1];
     ThreadLists& lists = s.lists[static_cast<std::size_t>(t)];
     lists.broken.clear();
     lists.push.clear();
-    for (std::uint32_t i = begin; i < end; ++i) {
-      const Vec3 p = state.position[i] - origin;
-      b.position[i] = {{static_cast<T>(p.x()), static_cast<T>(p.y()), static_cast<T>(p.z()),
-                        static_cast<T>(state.stretchLimit[i])}};
-      b.accumulator[i] = {{0, 0, 0, infinity}};
-    }
-    std::vector<Packed4<T>>& halo = b.halo[static_cast<std::size_t>(t)];
-    std::fill(halo.begin(), halo.end(), Packed4<T>{{0, 0, 0, infinity}});
-#pragma omp barrier
-    RowSums sums;
-    bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange,
-                rowActive, choice, b.breaking[static_cast<std::size_t>(t)], lists, sums);
-    elastic += sums.elastic;
-    repulsion += sums.repulsion;
-#pragma omp barrier
-    // Each thread adds the lower threads' halos into its own rows, in thread order.
-    for (int u = 0; u < t; ++u) {
-      const std::uint32_t hb = s.rowBegin[u + 1], he = s.haloEnd[u];
-      const std::uint32_t lo = std::max(hb, begin), hi = std::min(he, end);
-      const Packed4<T>* h = b.halo[static_cast<std::size_t>(u)].data();
-      for (std::uint32_t i = lo; i < hi; ++i) {
-        Packed4<T>& a = b.accumulator[i];
-        const Packed4<T>& g = h[i - hb];
-        a.v[0] += g.v[0];
-        a.v[1] += g.v[1];
-        a.v[2] += g.v[2];
-        a.v[3] = std::min(a.v[3], g.v[3]);
-      }
-    }
-    for (std::uint32_t i = begin; i < end; ++i) {
-      const Packed4<T>& a = b.accumulator[i];
-      state.force[i] = Vec3(a.v[0], a.v[1], a.v[2]);
-      // Particles with no intact bond keep their last limit.
-      if (trackFloor && a.v[3] < infinity) {
-        state.stretchLimit[i] = s00 - alpha * static_cast<double>(a.v[3]);
-      }
+    if (stencil) {
+      stencil->runThread(t, model, state, rowActive, choice == RowPassChoice::Best, lists.broken,
+                         elastic, repulsion);
+    } else {
+      rowsThread<T>(t, model, state, s, rowActive, choice, lists, elastic, repulsion);
     }
 
     if (unbonded) {
@@ -410,6 +439,9 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
       ++state.brokenBonds;
     }
   }
+  if (stencil) {
+    for (const ThreadLists& lists : s.lists) stencil->commitBroken(model, state, lists.broken);
+  }
   state.elasticEnergy = elastic;
   state.shortRangeEnergy = repulsion;
 
@@ -418,12 +450,20 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
 
 }  // namespace
 
-Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
-                       RowPassChoice rowPass) {
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision, RowPassChoice rowPass,
+                       BondLayout layout) {
   const int threads = std::max(1, omp_get_max_threads());
   FastKernelScratch::Data& s = prepare(model, state, precision, threads);
-  if (precision == Precision::Float) return run<float>(model, state, s, rowPass);
-  return run<double>(model, state, s, rowPass);
+  if (precision == Precision::Float) return run<float>(model, state, s, rowPass, layout);
+  return run<double>(model, state, s, rowPass, layout);
+}
+
+bool usesLatticeStencil(const Model& model) {
+  State state = makeInitialState(model);
+  const FastKernelScratch::Data& s =
+      prepare(model, state, model.scene.precision, std::max(1, omp_get_max_threads()));
+  return model.scene.precision == Precision::Float ? s.stencilFloat != nullptr
+                                                   : s.stencilDouble != nullptr;
 }
 
 }  // namespace propice

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/pmb_bond_scalar.hpp"
+
 namespace propice {
 
 namespace {
@@ -19,29 +21,14 @@ void rowPassScalar(const RowInput<T>& in, RowOutput<T>& out) {
     const T dx = pj.v[0] - pi.v[0];
     const T dy = pj.v[1] - pi.v[1];
     const T dz = pj.v[2] - pi.v[2];
-    const T r = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const ClassConstants<T>& c = in.classes[in.lengthClass[k]];
-    T scale = 0;  // force on i = scale * (x_j - x_i) / r
-    T sBond = infinity;
-    bool breaks = false;
-    if (!in.broken[k]) {
-      T dr = r - c.r0;
-      if (std::abs(dr) < in.nearZero) dr = 0;
-      const T s = dr * c.inverse;
-      scale = c.cbv2 * s;
-      elastic += c.energy * s * s;
-      sBond = s;
-      sMin = std::min(sMin, s);
-      // LAMMPS: the bond breaks after this step's force, against s0 of the last step.
-      breaks = s > std::min(pi.v[3], pj.v[3]);
-    }
-    if (in.shortRange && r < c.contact) {
-      const T gap = c.contact - r;
-      scale -= in.srStiffness * gap;
-      repulsion += T(0.5) * in.srStiffness * gap * gap;
-    }
-    const T q = r > 0 ? scale / r : T(0);
-    const T gx = q * dx, gy = q * dy, gz = q * dz;
+    const ScalarBond<T> bond =
+        scalarBond(dx, dy, dz, in.classes[in.lengthClass[k]], in.broken[k] == 0,
+                   std::min(pi.v[3], pj.v[3]), in.shortRange, in.srStiffness, in.nearZero);
+    const T gx = bond.gx, gy = bond.gy, gz = bond.gz, sBond = bond.stretch;
+    const bool breaks = bond.breaks;
+    elastic += bond.elastic;
+    repulsion += bond.repulsion;
+    sMin = std::min(sMin, sBond);
     fx += gx;
     fy += gy;
     fz += gz;
@@ -99,6 +86,10 @@ RowPassFloat bestRowPassFloat() {
   if (best() == InstructionSet::Avx512) return static_cast<RowPassFloat>(rowPassAvx512);
 #endif
   return static_cast<RowPassFloat>(rowPassGeneric);
+}
+
+bool cpuHasAvx512() {
+  return best() == InstructionSet::Avx512;
 }
 
 const char* rowPassInstructionSet() {

@@ -75,6 +75,8 @@ using RowPassFloat = void (*)(const RowInput<float>&, RowOutput<float>&);
 RowPassDouble bestRowPassDouble();
 RowPassFloat bestRowPassFloat();
 const char* rowPassInstructionSet();
+// Whether this CPU runs the AVX-512 passes (F/BW/DQ/VL), checked once.
+bool cpuHasAvx512();
 
 void rowPassGeneric(const RowInput<double>& in, RowOutput<double>& out);
 void rowPassGeneric(const RowInput<float>& in, RowOutput<float>& out);

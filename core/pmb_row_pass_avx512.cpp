@@ -11,24 +11,19 @@
 #include <immintrin.h>
 
 #include "core/pmb_row_pass.hpp"
+#include "core/simd_lanes_avx512.hpp"
 
 namespace propice {
 namespace {
 
-// One 512-bit vector of T and the operations the row pass needs, so that the pass below
-// is written once for both precisions.
+// The transposes between partners' 4-value records and lane vectors (x, y, z, s0).
 template <class T>
-struct Lanes;
+struct RowTranspose;
 
 template <>
-struct Lanes<double> {
-  static constexpr unsigned kWidth = 8;
-  using V = __m512d;
-  using M = __mmask8;
-  using I = __m512i;  // class indices, one 64-bit lane each
-  static M first(unsigned n) { return n >= kWidth ? M(0xFF) : M((1u << n) - 1); }
-  static V set1(double x) { return _mm512_set1_pd(x); }
-  static V load(const double* p) { return _mm512_loadu_pd(p); }
+struct RowTranspose<double> {
+  using V = Lanes<double>::V;
+  using I = Lanes<double>::I;
   // x, y, z, s0 of the group's partners; lanes past `n` repeat particle `self`.
   static void partners(const Packed4<double>* pos, const std::uint32_t* partner, unsigned n,
                        std::uint32_t self, V& x, V& y, V& z, V& s) {
@@ -83,42 +78,12 @@ struct Lanes<double> {
              (l & 1) ? _mm512_extractf64x4_pd(a[l / 2], 1) : _mm512_castpd512_pd256(a[l / 2]));
     }
   }
-  static I classes(M m, const std::uint8_t* p) {
-    return _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(m, p));
-  }
-  // table[index] for a table of 2 * kWidth entries held in two vectors.
-  static V lookup(V low, V high, I index) { return _mm512_permutex2var_pd(low, index, high); }
-  static M zeroBytes(M m, const std::uint8_t* p) {
-    return static_cast<M>(
-        _mm_mask_cmpeq_epi8_mask(m, _mm_maskz_loadu_epi8(m, p), _mm_setzero_si128()));
-  }
-  static M less(M m, V a, V b) { return _mm512_mask_cmp_pd_mask(m, a, b, _CMP_LT_OQ); }
-  static V select(M m, V ifFalse, V ifTrue) { return _mm512_mask_blend_pd(m, ifFalse, ifTrue); }
-  static V add(V a, V b) { return _mm512_add_pd(a, b); }
-  static V addWhere(M m, V a, V b) { return _mm512_mask_add_pd(a, m, a, b); }
-  static V sub(V a, V b) { return _mm512_sub_pd(a, b); }
-  static V mul(V a, V b) { return _mm512_mul_pd(a, b); }
-  static V fma(V a, V b, V c) { return _mm512_fmadd_pd(a, b, c); }
-  static V divWhere(M m, V a, V b) { return _mm512_maskz_div_pd(m, a, b); }
-  static V sqrt(V a) { return _mm512_sqrt_pd(a); }
-  static V abs(V a) { return _mm512_abs_pd(a); }
-  static V min(V a, V b) { return _mm512_min_pd(a, b); }
-  static void storeFlags(M m, M flags, std::uint8_t* p) {
-    _mm_mask_storeu_epi8(p, m, _mm_maskz_mov_epi8(flags, _mm_set1_epi8(1)));
-  }
-  static double sum(V a) { return _mm512_reduce_add_pd(a); }
-  static double minimum(V a) { return _mm512_reduce_min_pd(a); }
 };
 
 template <>
-struct Lanes<float> {
-  static constexpr unsigned kWidth = 16;
-  using V = __m512;
-  using M = __mmask16;
-  using I = __m512i;  // class indices, one 32-bit lane each
-  static M first(unsigned n) { return n >= kWidth ? M(0xFFFF) : M((1u << n) - 1); }
-  static V set1(float x) { return _mm512_set1_ps(x); }
-  static V load(const float* p) { return _mm512_loadu_ps(p); }
+struct RowTranspose<float> {
+  using V = Lanes<float>::V;
+  using I = Lanes<float>::I;
   static void partners(const Packed4<float>* pos, const std::uint32_t* partner, unsigned n,
                        std::uint32_t self, V& x, V& y, V& z, V& s) {
     V a[4];
@@ -167,29 +132,6 @@ struct Lanes<float> {
       }
     }
   }
-  static I classes(M m, const std::uint8_t* p) {
-    return _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(m, p));
-  }
-  static V lookup(V low, V high, I index) { return _mm512_permutex2var_ps(low, index, high); }
-  static M zeroBytes(M m, const std::uint8_t* p) {
-    return _mm_mask_cmpeq_epi8_mask(m, _mm_maskz_loadu_epi8(m, p), _mm_setzero_si128());
-  }
-  static M less(M m, V a, V b) { return _mm512_mask_cmp_ps_mask(m, a, b, _CMP_LT_OQ); }
-  static V select(M m, V ifFalse, V ifTrue) { return _mm512_mask_blend_ps(m, ifFalse, ifTrue); }
-  static V add(V a, V b) { return _mm512_add_ps(a, b); }
-  static V addWhere(M m, V a, V b) { return _mm512_mask_add_ps(a, m, a, b); }
-  static V sub(V a, V b) { return _mm512_sub_ps(a, b); }
-  static V mul(V a, V b) { return _mm512_mul_ps(a, b); }
-  static V fma(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
-  static V divWhere(M m, V a, V b) { return _mm512_maskz_div_ps(m, a, b); }
-  static V sqrt(V a) { return _mm512_sqrt_ps(a); }
-  static V abs(V a) { return _mm512_abs_ps(a); }
-  static V min(V a, V b) { return _mm512_min_ps(a, b); }
-  static void storeFlags(M m, M flags, std::uint8_t* p) {
-    _mm_mask_storeu_epi8(p, m, _mm_maskz_mov_epi8(flags, _mm_set1_epi8(1)));
-  }
-  static float sum(V a) { return _mm512_reduce_add_ps(a); }
-  static float minimum(V a) { return _mm512_reduce_min_ps(a); }
 };
 
 // The generic pass's arithmetic (pmb_row_pass.cpp) on lane groups; branches become masks.
@@ -216,7 +158,7 @@ void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
   for (std::uint32_t k = 0; k < in.count; k += L::kWidth) {
     const M m = L::first(in.count - k);
     V xj, yj, zj, s0j;
-    L::partners(in.position, in.partner + k, in.count - k, in.i, xj, yj, zj, s0j);
+    RowTranspose<T>::partners(in.position, in.partner + k, in.count - k, in.i, xj, yj, zj, s0j);
     const auto c = L::classes(m, in.lengthClass + k);
     const M intact = L::zeroBytes(m, in.broken + k);
     const V dx = L::sub(xj, xi), dy = L::sub(yj, yi), dz = L::sub(zj, zi);
@@ -243,7 +185,7 @@ void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
     fx = L::add(fx, gx);
     fy = L::add(fy, gy);
     fz = L::add(fz, gz);
-    L::scatter(in.partner + k, in.count - k, out, gx, gy, gz, sBond);
+    RowTranspose<T>::scatter(in.partner + k, in.count - k, out, gx, gy, gz, sBond);
     L::storeFlags(m, breaks, out.breaking + k);
     anyBreaking |= breaks;
   }

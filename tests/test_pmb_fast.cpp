@@ -9,64 +9,14 @@
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
 #include "core/unbonded_pairs.hpp"
+#include "kernel_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
-
-namespace {
-
-// A LAMMPS-material block with alpha > 0, short-range forces and the partial-volume taper,
-// so every branch of the kernel is used.
-const char* kBlock = R"(
-[ice]
-size = [0.008, 0.006, 0.005]
-dx = 0.0005
-horizon_factor = 3.0002
-density = 2200
-micromodulus = 1.6863e22
-critical_stretch = 0.0005
-alpha = 0.25
-partial_volume = "lammps"
-short_range = true
-[time]
-dt = 1e-7
-steps = 1
-)";
-
-// Random displacements of `amplitude` dx, plus a few particles pushed hard into a neighbour
-// so that bonded and unbonded short-range forces act.
-void deform(const Model& model, State& state, double amplitude, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0, amplitude * model.material.dx);
-  for (Vec3& p : state.position) p += Vec3(g(rng), g(rng), g(rng));
-  for (std::size_t i = 0; i + 1 < state.position.size(); i += 97) {
-    state.position[i] = 0.5 * (state.position[i] + state.position[i + 1]);
-  }
-}
-
-double maxNorm(const std::vector<Vec3>& v) {
-  double m = 0;
-  for (const Vec3& x : v) m = std::max(m, x.norm());
-  return m;
-}
-
-// Two evaluations of the same state agree to round-off in double: forces, s0, broken bonds
-// and energies.
-void expectSameToRoundOff(const Model& model, const State& got, const State& want) {
-  const double scale = maxNorm(want.force);
-  ASSERT_GT(scale, 0);
-  for (std::size_t i = 0; i < model.particleCount(); ++i) {
-    ASSERT_LE((got.force[i] - want.force[i]).norm(), 1e-12 * scale) << "particle " << i;
-    ASSERT_NEAR(got.stretchLimit[i], want.stretchLimit[i], 1e-15) << "particle " << i;
-    ASSERT_EQ(got.brokenCount[i], want.brokenCount[i]) << "particle " << i;
-  }
-  EXPECT_EQ(got.broken, want.broken);
-  EXPECT_EQ(got.brokenBonds, want.brokenBonds);
-  EXPECT_NEAR(got.elasticEnergy, want.elasticEnergy, 1e-11 * want.elasticEnergy);
-  EXPECT_NEAR(got.shortRangeEnergy, want.shortRangeEnergy, 1e-11 * want.shortRangeEnergy + 1e-300);
-}
-
-}  // namespace
+using propice::test::deform;
+using propice::test::expectSameToRoundOff;
+using propice::test::kBlock;
+using propice::test::maxNorm;
 
 TEST(PmbFast, DoubleKernelEqualsReferenceToRoundOff) {
   const auto model = test::modelFromToml(kBlock);
@@ -123,8 +73,9 @@ TEST(PmbFast, ScratchIsNotSharedByCopies) {
 }
 
 // The vector row pass (AVX-512 where the CPU has it) against the generic one, through the
-// whole kernel: in double equal to round-off with the same bonds broken, in float within
-// float round-off. Rows of every length occur (surface particles), so masked tails are used.
+// whole kernel in the partner-list layout (the stencil's passes: test_lattice_stencil.cpp): in
+// double equal to round-off with the same bonds broken, in float within float round-off. Rows of
+// every length occur (surface particles), so masked tails are used.
 TEST(PmbFast, VectorRowPassEqualsGenericOne) {
   if (std::string(rowPassInstructionSet()) == "generic") {
     GTEST_SKIP() << "this CPU runs only the generic row pass";
@@ -134,8 +85,8 @@ TEST(PmbFast, VectorRowPassEqualsGenericOne) {
   deform(*model, vector, 2e-3, 7);
   State generic = vector;
   for (int round = 0; round < 3; ++round) {
-    computeForcesFast(*model, vector, Precision::Double, RowPassChoice::Best);
-    computeForcesFast(*model, generic, Precision::Double, RowPassChoice::Generic);
+    computeForcesFast(*model, vector, Precision::Double, RowPassChoice::Best, BondLayout::Rows);
+    computeForcesFast(*model, generic, Precision::Double, RowPassChoice::Generic, BondLayout::Rows);
     expectSameToRoundOff(*model, vector, generic);
     if (round == 0) {
       EXPECT_GT(generic.brokenBonds, 0u);
@@ -148,8 +99,9 @@ TEST(PmbFast, VectorRowPassEqualsGenericOne) {
   State floatVector = makeInitialState(*model);
   deform(*model, floatVector, 5e-5, 3);
   State floatGeneric = floatVector;
-  computeForcesFast(*model, floatVector, Precision::Float, RowPassChoice::Best);
-  computeForcesFast(*model, floatGeneric, Precision::Float, RowPassChoice::Generic);
+  computeForcesFast(*model, floatVector, Precision::Float, RowPassChoice::Best, BondLayout::Rows);
+  computeForcesFast(*model, floatGeneric, Precision::Float, RowPassChoice::Generic,
+                    BondLayout::Rows);
   const double scale = maxNorm(floatGeneric.force);
   double worst = 0;
   for (std::size_t i = 0; i < model->particleCount(); ++i) {
