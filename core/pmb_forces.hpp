@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/model.hpp"
 #include "core/state.hpp"
@@ -36,8 +37,9 @@ enum class BondLayout { Best, Rows };
 Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
                        RowPassChoice rowPass = RowPassChoice::Best,
                        BondLayout layout = BondLayout::Best);
-// Whether computeForcesFast with BondLayout::Best walks `model`'s bonds as a lattice stencil.
-bool usesLatticeStencil(const Model& model);
+// Whether computeForcesFast with BondLayout::Best walks `model`'s bonds as a lattice stencil;
+// if not, `whyNot` says why.
+bool usesLatticeStencil(const Model& model, std::string* whyNot = nullptr);
 
 // One bond's force on particle i [N] for current separation d = x_j - x_i, reference length
 // r0 and partial-volume factor beta; `stretch` receives s. Shared by the kernel and tests.

@@ -27,6 +27,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/lattice_stencil.hpp"
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
 #include "core/stencil_bond_loop.hpp"
@@ -458,12 +459,10 @@ Vec3 computeForcesFast(const Model& model, State& state, Precision precision, Ro
   return run<double>(model, state, s, rowPass, layout);
 }
 
-bool usesLatticeStencil(const Model& model) {
-  State state = makeInitialState(model);
-  const FastKernelScratch::Data& s =
-      prepare(model, state, model.scene.precision, std::max(1, omp_get_max_threads()));
-  return model.scene.precision == Precision::Float ? s.stencilFloat != nullptr
-                                                   : s.stencilDouble != nullptr;
+bool usesLatticeStencil(const Model& model, std::string* whyNot) {
+  return buildLatticeStencil(model.reference, model.bonds, model.material.dx,
+                             model.material.horizon, whyNot)
+      .has_value();
 }
 
 }  // namespace propice

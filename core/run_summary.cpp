@@ -9,6 +9,7 @@
 
 #include "core/errors.hpp"
 #include "core/integrator.hpp"
+#include "core/pmb_forces.hpp"
 #include "core/propeller.hpp"
 
 namespace propice {
@@ -51,6 +52,9 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   j["bonds"] = model.bonds.size();
   j["bonds_per_particle"] =
       2.0 * model.bonds.size() / std::max<std::size_t>(1, model.particleCount());
+  std::string whyNot;
+  j["bond_loop"] = usesLatticeStencil(model, &whyNot) ? std::string("lattice stencil")
+                                                      : "partner-list rows (" + whyNot + ")";
   std::size_t held = 0;
   for (auto h : model.held) held += h;
   j["held_particles"] = held;
