@@ -79,10 +79,14 @@ void stencilPassLanes(const StencilInput<T>& in, const StencilRun& run, StencilO
       // ends' s0 of the last step.
       const M breaks = L::less(intact, s0i, s) | L::less(intact, s0j, s);
       if (shortRange) {
+        // Bonded pairs closer than the contact distance (0.9 |xi| at most) are rare: a
+        // branch skips the repulsion's arithmetic for the groups that have none.
         const V gap = L::sub(L::set1(bondClass.contact), r);
         const M touching = L::less(m, zero, gap);
-        scale = L::select(touching, scale, L::sub(scale, L::mul(srStiffness, gap)));
-        repulsion = L::addWhere(touching, repulsion, L::mul(halfSrStiffness, L::mul(gap, gap)));
+        if (touching) {
+          scale = L::select(touching, scale, L::sub(scale, L::mul(srStiffness, gap)));
+          repulsion = L::addWhere(touching, repulsion, L::mul(halfSrStiffness, L::mul(gap, gap)));
+        }
       }
       const V q = L::select(apart, zero, L::mul(scale, rInverse));
       const V gx = L::mul(q, dx), gy = L::mul(q, dy), gz = L::mul(q, dz);
