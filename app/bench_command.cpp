@@ -129,7 +129,8 @@ double triadBandwidth(int threads) {
 // Set-up time (lattice, bonds, stable step) for cubes of 10k to 1M particles.
 void setupScaling() {
   std::printf("set-up scaling (cube, dx = 0.5 mm, m = 3, LAMMPS material):\n");
-  std::printf("  %10s %12s %10s %14s\n", "particles", "bonds", "set-up s", "us/particle");
+  std::printf("  %10s %12s %10s %10s %14s\n", "particles", "bonds", "model s", "stencil s",
+              "us/particle");
   for (int edge : {22, 47, 100}) {
     const double size = edge * 0.0005;
     std::ostringstream toml;
@@ -140,8 +141,14 @@ void setupScaling() {
     const auto t0 = Clock::now();
     const auto model = buildModel(parseScene(toml.str(), "scaling.toml"));
     const double t = seconds(t0, Clock::now());
-    std::printf("  %10zu %12zu %10.3f %14.3f\n", model->particleCount(), model->bonds.size(), t,
-                1e6 * t / static_cast<double>(model->particleCount()));
+    // The fast kernel's lattice stencil, built at the first force evaluation.
+    const auto t1 = Clock::now();
+    const bool stencil = usesLatticeStencil(*model);
+    const double ts = seconds(t1, Clock::now());
+    std::printf("  %10zu %12zu %10.3f %10.3f %14.3f%s\n", model->particleCount(),
+                model->bonds.size(), t, ts,
+                1e6 * (t + ts) / static_cast<double>(model->particleCount()),
+                stencil ? "" : " (no stencil)");
   }
 }
 
