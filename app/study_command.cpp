@@ -435,7 +435,8 @@ void addStudyCommands(CLI::App& cli, CommandRegistry& registry) {
       "convergence", "run a sweep of variants; writes study.csv and speed_vs_accuracy.png");
   c->add_option("scene", conv->scene, "scene file (TOML)")->required();
   c->add_option("--vary", conv->vary,
-                "KEY=V1,V2,... (repeatable; dx, m, precision, dt, rate or any scene key)");
+                "KEY=V1,V2,... (repeatable; dx, m, precision, dt, rate or any scene key; "
+                "KEY+KEY=V+V,... sets the keys together)");
   c->add_option("--precision", conv->precision, "precisions to compare, e.g. float,double");
   c->add_option("--set", conv->overrides, "override a scene key in every variant (repeatable)");
   c->add_option("--out", conv->out, "output directory")->capture_default_str();

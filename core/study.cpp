@@ -38,6 +38,7 @@ std::vector<std::string> split(const std::string& text, char sep) {
   std::string item;
   std::istringstream in(text);
   while (std::getline(in, item, sep)) out.push_back(item);
+  if (!text.empty() && text.back() == sep) out.emplace_back();  // getline drops it
   return out;
 }
 
@@ -106,9 +107,18 @@ StudyAxis parseStudyAxis(const std::string& text) {
     throw InputError("--vary " + text, "expected KEY=V1,V2,..., e.g. dx=4e-3,3e-3 or m=2,3,4");
   }
   StudyAxis axis;
-  axis.key = expandStudyKey(text.substr(0, eq));
+  for (const std::string& k : split(text.substr(0, eq), '+')) {
+    if (k.empty()) throw InputError("--vary " + text, "empty key in a tied axis (KEY+KEY=V+V,...)");
+    axis.keys.push_back(expandStudyKey(k));
+    axis.key += (axis.key.empty() ? "" : "+") + axis.keys.back();
+  }
   for (const std::string& v : split(text.substr(eq + 1), ',')) {
     if (v.empty()) throw InputError("--vary " + text, "empty value in the list");
+    if (axis.keys.size() > 1 && split(v, '+').size() != axis.keys.size()) {
+      throw InputError("--vary " + text, "value '" + v + "' needs " +
+                                             std::to_string(axis.keys.size()) +
+                                             " parts joined by '+', one per key");
+    }
     axis.values.push_back(v);
   }
   return axis;
@@ -149,7 +159,15 @@ std::vector<StudyVariant> expandVariants(const std::vector<StudyAxis>& axes) {
     for (const StudyVariant& v : out) {
       for (const std::string& value : axis.values) {
         StudyVariant w = v;
-        w.settings.push_back({axis.key, value});
+        if (axis.keys.size() > 1) {
+          const std::vector<std::string> parts = split(value, '+');
+          for (std::size_t k = 0; k < axis.keys.size(); ++k) {
+            w.settings.push_back({axis.keys[k], parts[k]});
+          }
+        } else {
+          w.settings.push_back({axis.keys.empty() ? axis.key : axis.keys[0], value});
+        }
+        w.axisValues.push_back(value);
         next.push_back(std::move(w));
       }
     }
@@ -395,7 +413,7 @@ void Study::writeCsv(const std::string& path) const {
   out << ",error,reference,pareto,failure\n";
   for (const VariantResult& r : results_) {
     out << csvField(r.variant.label());
-    for (const auto& [key, value] : r.variant.settings) out << "," << csvField(value);
+    for (const std::string& value : r.variant.axisValues) out << "," << csvField(value);
     out << "," << r.particles << "," << r.bonds << "," << r.steps << "," << r.dx_m << ","
         << r.horizonFactor << "," << r.dt_s << "," << r.setup_s << "," << r.wall_s << ","
         << r.bondUpdates;

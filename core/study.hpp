@@ -17,19 +17,24 @@
 namespace propice {
 
 // One swept scene key and its values as typed by the user ("4e-3" stays "4e-3").
+// One axis of a sweep. A tied axis sets several keys together: "extent+active_region=
+// block+false,auto+true" gives two variants, each setting both keys (values joined by '+').
 struct StudyAxis {
-  std::string key;  // full scene key, e.g. "ice.dx"
+  std::string key;                // full scene key, e.g. "ice.dx"; tied keys joined by '+'
+  std::vector<std::string> keys;  // the full keys it sets (one unless tied)
   std::vector<std::string> values;
 };
 
 // Short names for the common axes: dx -> ice.dx, m -> ice.horizon_factor,
 // precision -> precision, dt -> time.dt, rate -> body.0.rotation_rate. Other keys pass through.
 std::string expandStudyKey(const std::string& name);
-// "dx=4e-3,3e-3,2e-3" -> {ice.dx, {4e-3, 3e-3, 2e-3}}. Throws InputError naming the option.
+// "dx=4e-3,3e-3,2e-3" -> {ice.dx, {4e-3, 3e-3, 2e-3}}. Throws InputError naming the option
+// (also when a tied axis's value has another number of parts than it has keys).
 StudyAxis parseStudyAxis(const std::string& text);
 
 struct StudyVariant {
   std::vector<std::pair<std::string, std::string>> settings;  // (full key, value), axis order
+  std::vector<std::string> axisValues;                        // the value of each axis
   std::vector<std::string> overrides() const;                 // "key=value" for loadScene
   std::string label() const;                                  // "dx=4e-3 m=3" (short names)
   // The numeric value of `key` in this variant, if the variant sets it.

@@ -28,6 +28,21 @@ TEST(Study, AxesExpandToTheCartesianProductLastAxisFastest) {
   EXPECT_THROW(parseStudyAxis("dx=1,,2"), InputError);
 }
 
+// A tied axis sets several keys in each of its variants (the "all simplifications together"
+// point of docs/model-no-more.md), and a value with the wrong number of parts is refused.
+TEST(Study, TiedAxisSetsItsKeysTogether) {
+  const StudyAxis tied = parseStudyAxis("ice.extent+ice.active_region=block+false,auto+true");
+  EXPECT_EQ(tied.key, "ice.extent+ice.active_region");
+  const auto variants = expandVariants({tied, parseStudyAxis("precision=double,float")});
+  ASSERT_EQ(variants.size(), 4u);
+  EXPECT_EQ(
+      variants[3].overrides(),
+      (std::vector<std::string>{"ice.extent=auto", "ice.active_region=true", "precision=float"}));
+  EXPECT_EQ(variants[3].axisValues, (std::vector<std::string>{"auto+true", "float"}));
+  EXPECT_THROW(parseStudyAxis("ice.extent+ice.active_region=auto"), InputError);
+  EXPECT_THROW(parseStudyAxis("ice.extent+=auto+true"), InputError);
+}
+
 TEST(Study, ParetoFrontOnAHandMadeSet) {
   // (cost, error): C is dominated by B; E ties B's cost with a larger error; D is the
   // most expensive but the most accurate; A the cheapest.
