@@ -50,6 +50,7 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   j["full_block_particles"] = model.fullBlockParticles;
   j["extent"] = model.scene.ice.autoExtent ? "auto" : "block";
   j["bonds"] = model.bonds.size();
+  j["precision"] = model.scene.precision == Precision::Float ? "float" : "double";
   j["bonds_per_particle"] =
       2.0 * model.bonds.size() / std::max<std::size_t>(1, model.particleCount());
   std::string whyNot;
