@@ -164,9 +164,9 @@ int steppingThreads(const Model& model, int requested) {
 CostEstimate estimateCost(const Model& model, int threads) {
   // Stored-bond updates per second per thread for whole steps (bonds, contact, integration)
   // on the reference machine (2-core Debian 12 VM): one revolution of the default milling
-  // scene, 3.9e9 updates in 23.7 s on 1 thread with the lattice stencil (session 3; 30 s
-  // with the partner-list rows; docs/performance.md keeps it current).
-  constexpr double kRatePerThread = 1.6e8;
+  // scene, 172 k bonds x 45,042 steps = 7.8e9 updates in 23.7 s on 1 thread in double with
+  // the lattice stencil (session 3; 30 s with the partner-list rows; docs/performance.md).
+  constexpr double kRatePerThread = 3.2e8;
   CostEstimate c;
   c.particles = model.particleCount();
   c.bonds = model.bonds.size();

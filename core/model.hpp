@@ -44,7 +44,7 @@ std::shared_ptr<const Model> buildModel(const Scene& scene);
 // count when that is set (the user's choice; `propice --threads N` sets it), else one thread
 // per kBondsPerThread stored bonds, between 1 and the cores OpenMP sees. Below that size the
 // fork/join and barrier cost of a step's parallel regions eats the split: the default milling
-// scene (86 k bonds) steps as fast on 1 thread as on 2, and the second core is then free for
+// scene (172 k bonds) steps as fast on 1 thread as on 2, and the second core is then free for
 // the renderer (docs/performance.md).
 constexpr std::size_t kBondsPerThread = 200000;
 int steppingThreads(const Model& model, int requested = 0);
