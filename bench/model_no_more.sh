@@ -15,8 +15,12 @@ repeats=${2:-3}
 propice=${PROPICE:-build/app/propice}
 scene=assets/scenes/milling.toml
 big="--set ice.size=[0.15,0.4,0.12] --set ice.center=[0.0815,0,0.19]"
-full="--set ice.active_region=false --set body.group_culling=false"
-lean="--set ice.extent=auto --set ice.auto_margin_horizons=3 --set ice.active_region=true"
+# Both in double (the default scene runs in float since session 3): the ensembles in
+# docs/model-no-more.md compare the domain and the active region; the study there adds float.
+full="--set precision=double --set ice.active_region=false --set body.group_culling=false"
+lean="--set precision=double --set ice.extent=auto --set ice.auto_margin_horizons=3 --set ice.active_region=true"
+# LEAN_EXTRA adds settings to the lean runs, e.g. LEAN_EXTRA="--set ice.auto_held_faces=upstream".
+lean="$lean ${LEAN_EXTRA:-}"
 command -v jq >/dev/null || { echo "model_no_more.sh: needs jq (apt-get install jq)" >&2; exit 2; }
 mkdir -p "$out"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}

@@ -43,12 +43,28 @@ void keepReachablePart(Model& model) {
   const std::vector<ReachClass> reach =
       classifyReach(model.reference, model.bodies, iceVelocity, *scene.time.duration,
                     scene.ice.autoMarginHorizons * horizon, horizon);
+  // Upstream cut faces: a held particle one margin behind the reach along the ice's travel,
+  // so that the same particle moved one margin forward would be in the reach.
+  std::vector<ReachClass> ahead;
+  if (scene.ice.autoHoldUpstreamOnly) {
+    if (!(iceVelocity.squaredNorm() > 0)) {
+      throw InputError(scene.sourcePath + ": ice.auto_held_faces",
+                       "\"upstream\" needs a feed velocity (boundary.feed_velocity)");
+    }
+    const Vec3 shift = iceVelocity.normalized() * scene.ice.autoMarginHorizons * horizon;
+    std::vector<Vec3> moved = model.reference;
+    for (Vec3& p : moved) p += shift;
+    ahead = classifyReach(moved, model.bodies, iceVelocity, *scene.time.duration,
+                          scene.ice.autoMarginHorizons * horizon, horizon);
+  }
   std::vector<Vec3> kept;
   std::vector<std::uint8_t> held;
   for (std::size_t i = 0; i < model.reference.size(); ++i) {
     if (reach[i] == ReachClass::Outside) continue;
     kept.push_back(model.reference[i]);
-    held.push_back(model.held[i] || reach[i] == ReachClass::Held ? 1 : 0);
+    const bool heldFace =
+        reach[i] == ReachClass::Held && (ahead.empty() || ahead[i] == ReachClass::Free);
+    held.push_back(model.held[i] || heldFace ? 1 : 0);
   }
   if (kept.empty()) {
     throw InputError(scene.sourcePath + ": ice.extent",

@@ -28,6 +28,9 @@ struct IceSpec {
   // faces are held like the far face (core/reach.hpp).
   bool autoExtent = false;
   double autoMarginHorizons = 3;
+  // Which cut faces of the auto domain are held: all of them, or only the upstream ones
+  // (those the feed carries into the cut; the lateral and downstream faces are then free).
+  bool autoHoldUpstreamOnly = false;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]
