@@ -25,12 +25,13 @@ struct IceSpec {
   bool latticeAtOrigin = false;
   // "block": discretize the whole block. "auto": only the part the bodies can reach during
   // the run (swept volume plus feed travel), plus `autoMarginHorizons` horizons; the cut
-  // faces are held like the far face (core/reach.hpp).
+  // faces upstream of the cut are held like the far face (core/reach.hpp).
   bool autoExtent = false;
   double autoMarginHorizons = 3;
-  // Which cut faces of the auto domain are held: all of them, or only the upstream ones
-  // (those the feed carries into the cut; the lateral and downstream faces are then free).
-  bool autoHoldUpstreamOnly = false;
+  // Which cut faces of the auto domain are held: only the upstream ones (the default: those
+  // the feed carries into the cut; the lateral and downstream faces are free), or all of
+  // them. Holding all biased the revolution-mean torque by -14 % (docs/model-no-more.md).
+  bool autoHoldUpstreamOnly = true;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]

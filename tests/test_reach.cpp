@@ -1,6 +1,6 @@
 // The auto-sized ice domain (core/reach.hpp, ice.extent = "auto"): it keeps fewer particles
-// than the block, holds cut faces, and with auto_held_faces = "upstream" holds only the faces
-// the feed carries into the cut.
+// than the block and holds cut faces: by default (auto_held_faces = "upstream") only those
+// the feed carries into the cut, with "all" every one.
 #include <gtest/gtest.h>
 
 #include "core/model.hpp"
@@ -28,7 +28,7 @@ std::size_t count(const std::vector<std::uint8_t>& flags) {
 
 TEST(Reach, AutoExtentKeepsLessAndHoldsItsCutFaces) {
   const auto block = millingModel({});
-  const auto all = millingModel({"ice.extent=auto"});
+  const auto all = millingModel({"ice.extent=auto", "ice.auto_held_faces=all"});
   EXPECT_EQ(all->fullBlockParticles, block->particleCount());
   EXPECT_LT(all->particleCount(), block->particleCount() / 2);
   EXPECT_GT(all->particleCount(), 0u);
@@ -39,8 +39,8 @@ TEST(Reach, AutoExtentKeepsLessAndHoldsItsCutFaces) {
 }
 
 TEST(Reach, UpstreamHoldsOnlyTheFacesTheFeedBringsIn) {
-  const auto all = millingModel({"ice.extent=auto"});
-  const auto upstream = millingModel({"ice.extent=auto", "ice.auto_held_faces=upstream"});
+  const auto all = millingModel({"ice.extent=auto", "ice.auto_held_faces=all"});
+  const auto upstream = millingModel({"ice.extent=auto"});  // the default
   ASSERT_EQ(upstream->particleCount(), all->particleCount());  // the same domain
   const std::size_t heldAll = count(all->held), heldUp = count(upstream->held);
   EXPECT_GT(heldUp, 0u);
