@@ -82,7 +82,8 @@ IceSpec readIce(TableReader r) {
   ice.latticeAtOrigin = r.string("lattice", "centered", {"centered", "origin"}) == "origin";
   ice.autoExtent = r.string("extent", "block", {"block", "auto"}) == "auto";
   ice.autoMarginHorizons = r.number("auto_margin_horizons", 3, 1, 100);
-  ice.autoHoldUpstreamOnly = r.string("auto_held_faces", "upstream", {"upstream", "all"}) == "upstream";
+  ice.autoHoldUpstreamOnly =
+      r.string("auto_held_faces", "upstream", {"upstream", "all"}) == "upstream";
   ice.size = r.vec3("size", std::nullopt);
   for (int k = 0; k < 3; ++k) {
     if (!(ice.size[k] > 0)) throw InputError(r.where("size"), "every edge must be > 0 [m]");
