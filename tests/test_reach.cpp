@@ -40,7 +40,7 @@ TEST(Reach, AutoExtentKeepsLessAndHoldsItsCutFaces) {
 
 TEST(Reach, UpstreamHoldsOnlyTheFacesTheFeedBringsIn) {
   const auto all = millingModel({"ice.extent=auto", "ice.auto_held_faces=all"});
-  const auto upstream = millingModel({"ice.extent=auto"});  // the default
+  const auto upstream = millingModel({"ice.extent=auto"});     // the default
   ASSERT_EQ(upstream->particleCount(), all->particleCount());  // the same domain
   const std::size_t heldAll = count(all->held), heldUp = count(upstream->held);
   EXPECT_GT(heldUp, 0u);
