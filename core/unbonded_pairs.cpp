@@ -45,7 +45,11 @@ void UnbondedPairs::rebuild(const Model& model, const std::vector<Vec3>& positio
   // list lasts ~6 steps; in the milling scene ~15. Skins of 0.4 and 0.6 dx rebuilt 1.6 and
   // 2.4 times less often there but made the run 16 and 25 % slower: the list grows with the
   // cube of its radius and is tested every step.
-  skin_ = 0.25 * dx;
+  // A skin of dx: fragments at tens of m/s force a rebuild every few steps with a small
+  // skin, and every rebuild searches all damaged particles; a skin of dx (pairs out to
+  // 2.35 dx instead of 1.6 dx) made long fragmented runs 1.2x faster end to end than dx/4
+  // (disk 600 steps, milling 0.02 s; docs/performance.md) and changes no force.
+  skin_ = 1.0 * dx;
   radius_ = shortRangeDistance(std::numeric_limits<double>::infinity(), dx) + skin_;
   const std::size_t n = position.size();
   at_.resize(n);

@@ -123,7 +123,7 @@ TEST(PmbFast, UnbondedPairListMatchesPerStepSearch) {
   deform(*model, fast, 2e-3, 21);
   State reference = fast;
   std::mt19937 rng(5);
-  std::normal_distribution<double> walk(0, 0.015 * model->material.dx);
+  std::normal_distribution<double> walk(0, 0.05 * model->material.dx);
   UnbondedPairs list;  // fed the same states, to count its rebuilds
   std::vector<std::uint32_t> damaged;
   for (int round = 0; round < 16; ++round) {
@@ -135,7 +135,7 @@ TEST(PmbFast, UnbondedPairListMatchesPerStepSearch) {
       if (fast.brokenCount[i] > 0) damaged.push_back(i);
     }
     list.update(*model, fast.position, damaged);
-    // A third of the particles take a step each round (~0.015 dx per axis): over the rounds the
+    // A third of the particles take a step each round (~0.05 dx per axis): over the rounds the
     // walk exceeds the skin, so the list is rebuilt, and more bonds break in between.
     for (std::size_t i = 0; i < fast.position.size(); i += 3) {
       fast.position[i] += Vec3(walk(rng), walk(rng), walk(rng));
