@@ -19,7 +19,8 @@ big="--set ice.size=[0.15,0.4,0.12] --set ice.center=[0.0815,0,0.19]"
 # docs/model-no-more.md compare the domain and the active region; the study there adds float.
 full="--set precision=double --set ice.active_region=false --set body.group_culling=false"
 lean="--set precision=double --set ice.extent=auto --set ice.auto_margin_horizons=3 --set ice.active_region=true"
-# LEAN_EXTRA adds settings to the lean runs, e.g. LEAN_EXTRA="--set ice.auto_held_faces=upstream".
+# LEAN_EXTRA adds settings to the lean runs, e.g. LEAN_EXTRA="--set ice.auto_held_faces=all"
+# (every cut face held, the default before session 3).
 lean="$lean ${LEAN_EXTRA:-}"
 command -v jq >/dev/null || { echo "model_no_more.sh: needs jq (apt-get install jq)" >&2; exit 2; }
 mkdir -p "$out"
