@@ -9,6 +9,8 @@ namespace propice {
 
 namespace {
 
+constexpr std::uint8_t kNoClass = 255;
+
 struct Offset {
   int slow, mid, fast;
   std::uint8_t lengthClass;
@@ -36,13 +38,13 @@ bool halfStencil(const BondList& bonds, double dx, double horizon, std::vector<O
         }
         if (len2 > h * h) continue;
         const double len = std::sqrt(len2);
-        int cls = -1;
+        // kNoClass: a length no bond has, possible only when no two particles are that far
+        // apart (a BondList has at most 255 classes, so 255 is never a class index).
+        std::uint8_t cls = kNoClass;
         for (std::size_t c = 0; c < bonds.classLength.size(); ++c) {
-          if (std::abs(bonds.classLength[c] / dx - len) < 1e-6) cls = static_cast<int>(c);
+          if (std::abs(bonds.classLength[c] / dx - len) < 1e-6) cls = static_cast<std::uint8_t>(c);
         }
-        // A length no bond has: only possible when no pair of particles is that far apart.
-        out.push_back({s, m, f, static_cast<std::uint8_t>(std::max(cls, 0))});
-        if (cls < 0) out.back().lengthClass = 255;
+        out.push_back({s, m, f, cls});
       }
   return true;
 }
@@ -141,7 +143,7 @@ std::optional<LatticeStencil> buildLatticeStencil(const std::vector<Vec3>& refer
         const long kBegin = std::max(0L, g0 - f0 - o.fast);
         const long kEnd = std::min<long>(a.length, g0 + rb.length - f0 - o.fast);
         if (kBegin >= kEnd) continue;
-        if (o.lengthClass == 255) {
+        if (o.lengthClass == kNoClass) {
           *whyNot = "the bonds are not every lattice pair within the horizon";
           return std::nullopt;
         }

@@ -106,10 +106,13 @@ Buffers<float>& buffersOf<float>(FastKernelScratch::Data& s) {
   return s.f;
 }
 
+// The rows' packed records, accumulators and halos: allocated on the rows' first use, so
+// that a model walked by the stencil does not carry them (~100 bytes a particle in double).
 template <class T>
-void allocate(const Model& model, FastKernelScratch::Data& s) {
+void allocateRowBuffers(const Model& model, FastKernelScratch::Data& s) {
   Buffers<T>& b = buffersOf<T>(s);
   const std::size_t n = model.particleCount();
+  if (b.position.size() == n) return;
   b.position.assign(n, {});
   b.accumulator.assign(n, {});
   b.halo.resize(static_cast<std::size_t>(s.threads));
@@ -117,6 +120,12 @@ void allocate(const Model& model, FastKernelScratch::Data& s) {
   for (int t = 0; t < s.threads; ++t) {
     b.halo[static_cast<std::size_t>(t)].assign(s.haloEnd[t] - s.rowBegin[t + 1], {});
   }
+}
+
+// The per-class constants and, where the bonds are a lattice stencil, its bond loop.
+template <class T>
+void allocate(const Model& model, FastKernelScratch::Data& s) {
+  Buffers<T>& b = buffersOf<T>(s);
   const PmbMaterial& mat = model.material;
   const BondList& bonds = model.bonds;
   b.classes.clear();
@@ -397,7 +406,11 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
       shortRange && !damaged.empty() ? &s.unbonded.update(model, state.position, damaged) : nullptr;
   const std::uint8_t* rowActive = updateActiveRegion(model, state, s.threads);
   StencilBondLoop<T>* stencil = layout == BondLayout::Best ? stencilOf<T>(s).get() : nullptr;
-  if (stencil) stencil->beforeEvaluation(model, state, rowActive != nullptr);
+  if (stencil) {
+    stencil->beforeEvaluation(model, state, rowActive != nullptr);
+  } else {
+    allocateRowBuffers<T>(model, s);
+  }
 
   double elastic = 0, repulsion = 0;
 #pragma omp parallel num_threads(s.threads) reduction(+ : elastic, repulsion)

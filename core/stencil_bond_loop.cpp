@@ -71,8 +71,7 @@ std::unique_ptr<StencilBondLoop<T>> StencilBondLoop<T>::create(
     for (std::uint32_t r = s.runBegin_[t]; r < s.runBegin_[t + 1]; ++r) {
       for (std::uint32_t k = runs[r].firstTask; k < runs[r].firstTask + runs[r].taskCount; ++k) {
         const StencilTask& task = tasks[k];
-        end = std::max(end,
-                       runs[r].start + task.end - 1 + static_cast<std::uint32_t>(task.delta) + 1);
+        end = std::max(end, runs[r].start + task.end + static_cast<std::uint32_t>(task.delta));
       }
     }
     Accumulators& acc = s.accumulators_[static_cast<std::size_t>(t)];
