@@ -34,6 +34,7 @@ class FrameExporter final : public SnapshotExporter, public FrameExporterStatus 
     view.width = options_.width > 0 ? options_.width : out.width;
     view.height = options_.height > 0 ? options_.height : out.height;
     view.camera = options_.camera.empty() ? out.camera : options_.camera;
+    view.cullHidden = out.renderCulling;
     view.title = model.scene.name;
     view.chartDuration_s = model.time.dt * static_cast<double>(model.time.steps);
     std::vector<PanelMesh> meshes;

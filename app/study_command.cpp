@@ -70,6 +70,7 @@ struct ConvergenceArgs {
   std::vector<std::string> overrides;
   std::vector<std::string> vary;
   std::string precision;
+  int histories = 1;
   std::string out = "study";
 };
 
@@ -84,6 +85,7 @@ ChartSpec speedAccuracyChart(const Study& study) {
   std::map<std::string, ChartSeries> groups;
   std::vector<std::string> order;
   std::vector<std::pair<double, double>> front;
+  std::vector<ChartSeries> bars;
   double lo = 1e300, hi = 0, elo = 1e300, ehi = 0;
   for (const VariantResult& r : study.results()) {
     if (!r.failure.empty()) continue;
@@ -114,6 +116,19 @@ ChartSpec speedAccuracyChart(const Study& study) {
     hi = std::max(hi, r.wall_s);
     elo = std::min(elo, r.error);
     ehi = std::max(ehi, r.error);
+    // With histories: a bar of +-2 standard errors of the largest error's metric.
+    const auto worst = std::max_element(r.errors.begin(), r.errors.end()) - r.errors.begin();
+    const double se = static_cast<std::size_t>(worst) < r.errorSes.size() ? r.errorSes[worst] : 0;
+    if (se > 0) {
+      ChartSeries bar;
+      bar.style = ChartSeries::Style::Line;
+      bar.color = s.color;
+      bar.lineWidth = 1.5;
+      bar.x = {r.wall_s, r.wall_s};
+      bar.y = {std::max(r.error - 2 * se, r.error / 100), r.error + 2 * se};
+      bars.push_back(bar);
+      ehi = std::max(ehi, bar.y[1]);  // the lower end may run off the axis: consistent with 0
+    }
   }
   std::sort(front.begin(), front.end());
   ChartSeries pareto;
@@ -127,12 +142,18 @@ ChartSpec speedAccuracyChart(const Study& study) {
   }
   chart.series.push_back(pareto);
   for (const std::string& g : order) chart.series.push_back(groups[g]);
+  for (const ChartSeries& bar : bars) chart.series.push_back(bar);
   if (hi > 0) {
     // Room on the right for the labels, a decade margin in error.
     chart.xRange = std::array<double, 2>{lo / 1.5, hi * 4};
     chart.yRange = std::array<double, 2>{elo / 3, ehi * 3};
   }
   chart.notes.push_back("reference: " + study.referenceDescription());
+  if (study.histories() > 1) {
+    chart.notes.push_back("each point: the mean of " + std::to_string(study.histories()) +
+                          " fracture histories; bars: +-2 standard errors (one that runs off the "
+                          "bottom: consistent with no error)");
+  }
   for (const VariantResult& r : study.results()) {
     if (r.reference) {
       chart.notes.push_back("reference variant " + r.variant.label() + ": " + fmt(r.wall_s) +
@@ -146,28 +167,49 @@ int runConvergence(const ConvergenceArgs& args) {
   std::vector<StudyAxis> axes;
   for (const std::string& v : args.vary) axes.push_back(parseStudyAxis(v));
   if (!args.precision.empty()) axes.push_back(parseStudyAxis("precision=" + args.precision));
-  Study study(args.scene, args.overrides, axes);
+  Study study(args.scene, args.overrides, axes, args.histories);
   fs::create_directories(args.out);
-  std::fprintf(stderr, "study convergence: %s, %zu variants\n", study.baseScene().name.c_str(),
-               study.variants().size());
-  study.run([](std::size_t i, std::size_t n, const VariantResult& r) {
+  std::fprintf(stderr, "study convergence: %s, %zu variants x %d histories\n",
+               study.baseScene().name.c_str(), study.variants().size(), study.histories());
+  study.run([&](std::size_t i, std::size_t n, const VariantResult& r) {
     if (!r.failure.empty()) {
       std::fprintf(stderr, "[%zu/%zu] %s: failed: %s\n", i + 1, n, r.variant.label().c_str(),
                    r.failure.c_str());
       return;
     }
-    std::fprintf(stderr, "[%zu/%zu] %s: %zu particles, %zu bonds, %ld steps, %s\n", i + 1, n,
-                 r.variant.label().c_str(), r.particles, r.bonds, r.steps,
-                 formatDuration(r.wall_s).c_str());
+    std::string metrics;
+    for (std::size_t k = 0; k < r.metrics.size(); ++k) {
+      metrics += " " + study.metricNames()[k] + " " + fmt(r.metrics[k], 4);
+    }
+    std::fprintf(
+        stderr, "[%zu/%zu] %s%s: %zu particles, %zu bonds, %ld steps, %s;%s\n", i + 1, n,
+        r.variant.label().c_str(),
+        study.histories() > 1 ? (" history " + std::to_string(i % study.histories())).c_str() : "",
+        r.particles, r.bonds, r.steps, formatDuration(r.wall_s).c_str(), metrics.c_str());
   });
   const fs::path csv = fs::path(args.out) / "study.csv";
   study.writeCsv(csv.string());
-  std::fprintf(stderr, "wrote %s\nreference: %s\n", csv.string().c_str(),
-               study.referenceDescription().c_str());
+  std::fprintf(stderr, "wrote %s\n", csv.string().c_str());
+  if (study.histories() > 1) {
+    const fs::path histories = fs::path(args.out) / "histories.csv";
+    study.writeHistoriesCsv(histories.string());
+    std::fprintf(stderr, "wrote %s\n", histories.string().c_str());
+  }
+  std::fprintf(stderr, "reference: %s\n", study.referenceDescription().c_str());
   for (const VariantResult& r : study.results()) {
-    if (r.failure.empty()) {
-      std::fprintf(stderr, "  %-24s wall %8.2f s  error %.3g%s%s\n", r.variant.label().c_str(),
-                   r.wall_s, r.error, r.pareto ? "  pareto" : "", r.reference ? "  reference" : "");
+    if (!r.failure.empty()) continue;
+    std::fprintf(stderr, "  %-24s wall %8.2f s  error %.3g%s%s\n", r.variant.label().c_str(),
+                 r.wall_s, r.error, r.pareto ? "  pareto" : "", r.reference ? "  reference" : "");
+    if (study.histories() < 2) continue;
+    // Each metric: the ensemble mean, one history's spread, the error of the mean against the
+    // reference's with its standard error, and the histories a 2 % verdict would need.
+    for (std::size_t k = 0; k < r.metrics.size(); ++k) {
+      const double spread = r.spreads[k] / std::max(std::abs(r.metrics[k]), 1e-300);
+      std::fprintf(stderr,
+                   "      %-12s mean %10.4g  sd of one history %5.1f %%  error %6.2f %% +- %.2f "
+                   "%%  histories for +-2 %%: %ld\n",
+                   study.metricNames()[k].c_str(), r.metrics[k], 100 * spread, 100 * r.errors[k],
+                   100 * r.errorSes[k], historiesToResolve(r.spreads[k], r.metrics[k], 0.02));
     }
   }
   OffscreenContext context(1200, 800);
@@ -439,6 +481,11 @@ void addStudyCommands(CLI::App& cli, CommandRegistry& registry) {
                 "KEY+KEY=V+V,... sets the keys together)");
   c->add_option("--precision", conv->precision, "precisions to compare, e.g. float,double");
   c->add_option("--set", conv->overrides, "override a scene key in every variant (repeatable)");
+  c->add_option("--histories", conv->histories,
+                "runs per variant, each with Young's modulus 1e-6 x h higher: another fracture "
+                "history; reports ensemble means, spreads and standard errors")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   c->add_option("--out", conv->out, "output directory")->capture_default_str();
   registry.add(c, [conv] { return runConvergence(*conv); });
 

@@ -217,6 +217,7 @@ OutputSpec readOutput(std::optional<TableReader> r) {
   o.vtuInterval = r->number("vtu_interval", 0, 0, 1e6);
   o.frameInterval = r->number("frame_interval", 0, 0, 1e6);
   o.camera = r->string("camera", "iso", {"iso", "side", "shaft", "cut"});
+  o.renderCulling = r->boolean("render_culling", true);
   o.width = static_cast<int>(r->integer("width", 1280, 16, 8192));
   o.height = static_cast<int>(r->integer("height", 720, 16, 8192));
   r->finish();

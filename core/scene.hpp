@@ -103,6 +103,9 @@ struct OutputSpec {
   double vtuInterval = 0;      // [s]; 0 -> 20 files over the run
   double frameInterval = 0;    // [s] of simulated time between frames; 0 -> auto
   std::string camera = "iso";  // iso | side | shaft | cut
+  // Send only the particles that can be seen (surface, damaged, detached) to the renderer;
+  // false sends every particle, to check that the culling hides nothing.
+  bool renderCulling = true;
   int width = 1280, height = 720;
 };
 

@@ -312,6 +312,32 @@ std::size_t finestVariant(const std::vector<VariantResult>& results) {
   return best;
 }
 
+void poolHistories(VariantResult& r) {
+  const std::size_t n = r.historyMetrics.size();
+  if (n == 0) return;
+  const std::size_t m = r.historyMetrics[0].size();
+  r.metrics.assign(m, 0.0);
+  r.spreads.assign(m, 0.0);
+  for (const std::vector<double>& h : r.historyMetrics) {
+    for (std::size_t k = 0; k < m; ++k) r.metrics[k] += h[k] / static_cast<double>(n);
+  }
+  if (n < 2) return;
+  for (std::size_t k = 0; k < m; ++k) {
+    double sq = 0;
+    for (const std::vector<double>& h : r.historyMetrics) {
+      sq += (h[k] - r.metrics[k]) * (h[k] - r.metrics[k]);
+    }
+    r.spreads[k] = std::sqrt(sq / static_cast<double>(n - 1));
+  }
+}
+
+long historiesToResolve(double spread, double mean, double tolerance) {
+  if (spread == 0) return 1;
+  if (mean == 0 || tolerance <= 0) return std::numeric_limits<long>::max();
+  const double ratio = spread / (tolerance * std::abs(mean));
+  return static_cast<long>(std::ceil(8 * ratio * ratio));
+}
+
 double relativeError(double value, double reference) {
   const double diff = std::abs(value - reference);
   return reference == 0 ? diff : diff / std::abs(reference);
@@ -324,13 +350,18 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
   bool usesFinest = analytical.empty();
   for (double a : analytical) usesFinest = usesFinest || std::isnan(a);
   std::vector<double> reference(metricNames.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> referenceSe(metricNames.size(), 0.0);  // standard error of its mean
   std::ostringstream description;
   for (std::size_t k = 0; k < metricNames.size(); ++k) {
     if (k < analytical.size() && !std::isnan(analytical[k])) {
       reference[k] = analytical[k];
       description << (k ? "; " : "") << metricNames[k] << " analytical " << analytical[k];
     } else if (finest < results.size()) {
-      reference[k] = results[finest].metrics[k];
+      const VariantResult& f = results[finest];
+      reference[k] = f.metrics[k];
+      if (k < f.spreads.size() && f.historyMetrics.size() > 1) {
+        referenceSe[k] = f.spreads[k] / std::sqrt(static_cast<double>(f.historyMetrics.size()));
+      }
       description << (k ? "; " : "") << metricNames[k] << " of the finest variant ("
                   << results[finest].variant.label() << ")";
     }
@@ -349,11 +380,22 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
     r.reference = usesFinest && i == finest;
     r.pareto = false;
     r.errors.clear();
+    r.errorSes.clear();
     r.error = 0;
     if (!r.failure.empty()) continue;
     for (std::size_t k = 0; k < metricNames.size(); ++k) {
       r.errors.push_back(relativeError(r.metrics[k], reference[k]));
       r.error = std::max(r.error, r.errors.back());
+      // The difference of two independent ensemble means; the reference against itself is 0.
+      double se = 0;
+      if (!r.reference) {
+        const std::size_t n = r.historyMetrics.size();
+        const double own =
+            n > 1 && k < r.spreads.size() ? r.spreads[k] / std::sqrt(static_cast<double>(n)) : 0.0;
+        se = std::hypot(own, referenceSe[k]);
+        if (reference[k] != 0) se /= std::abs(reference[k]);
+      }
+      r.errorSes.push_back(se);
     }
     cost.push_back(r.wall_s);
     error.push_back(r.error);
@@ -365,11 +407,12 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
 }
 
 Study::Study(std::string scenePath, std::vector<std::string> baseOverrides,
-             std::vector<StudyAxis> axes)
+             std::vector<StudyAxis> axes, int histories)
     : scenePath_(std::move(scenePath)),
       baseOverrides_(std::move(baseOverrides)),
       axes_(std::move(axes)),
       variants_(expandVariants(axes_)),
+      histories_(histories),
       base_(loadScene(scenePath_, baseOverrides_)),
       kind_(studyKindOf(base_)),
       metricNames_(studyMetricNames(kind_)) {}
@@ -381,19 +424,46 @@ std::vector<double> Study::analyticalReference() const {
 }
 
 void Study::run(const Progress& progress) {
+  if (histories_ < 1) throw InputError("histories", "give at least 1");
   results_.clear();
+  const std::size_t runs = variants_.size() * static_cast<std::size_t>(histories_);
   for (std::size_t i = 0; i < variants_.size(); ++i) {
     std::vector<std::string> overrides = baseOverrides_;
     for (const std::string& o : variants_[i].overrides()) overrides.push_back(o);
-    VariantResult r;
-    try {
-      r = runStudyVariant(loadScene(scenePath_, overrides), kind_);
-    } catch (const InputError& e) {
-      r.failure = e.what();
+    VariantResult pooled;
+    double setup = 0, wall = 0;
+    for (int h = 0; h < histories_; ++h) {
+      VariantResult r;
+      try {
+        Scene scene = loadScene(scenePath_, overrides);
+        scene.ice.youngsModulus *= 1 + kHistoryPerturbation * h;
+        r = runStudyVariant(scene, kind_);
+      } catch (const InputError& e) {
+        r.failure = e.what();
+      }
+      r.variant = variants_[i];
+      if (progress) progress(i * histories_ + h, runs, r);
+      if (!r.failure.empty()) {  // one failed history fails the variant
+        pooled = std::move(r);
+        pooled.historyMetrics.clear();
+        break;
+      }
+      setup += r.setup_s / histories_;
+      wall += r.wall_s / histories_;
+      if (h == 0) {
+        pooled = std::move(r);  // sizes, dx and dt are those of every history
+        pooled.historyMetrics = {pooled.metrics};
+      } else {
+        pooled.historyMetrics.push_back(r.metrics);
+      }
     }
-    r.variant = variants_[i];
-    results_.push_back(std::move(r));
-    if (progress) progress(i, variants_.size(), results_.back());
+    if (pooled.failure.empty()) {
+      pooled.setup_s = setup;
+      pooled.wall_s = wall;
+      pooled.bondUpdates = static_cast<double>(pooled.bonds) * static_cast<double>(pooled.steps);
+      poolHistories(pooled);
+    }
+    results_.push_back(std::move(pooled));
   }
   referenceDescription_ = evaluateStudy(results_, metricNames_, analyticalReference());
 }
@@ -410,6 +480,9 @@ void Study::writeCsv(const std::string& path) const {
   out << ",particles,bonds,steps,dx_m,horizon_factor,dt_s,setup_s,wall_s,bond_updates";
   for (const std::string& m : metricNames_) out << "," << m;
   for (const std::string& m : metricNames_) out << ",err_" << m;
+  out << ",histories";
+  for (const std::string& m : metricNames_) out << ",sd_" << m;
+  for (const std::string& m : metricNames_) out << ",err_se_" << m;
   out << ",error,reference,pareto,failure\n";
   for (const VariantResult& r : results_) {
     out << csvField(r.variant.label());
@@ -425,10 +498,35 @@ void Study::writeCsv(const std::string& path) const {
       out << ",";
       if (k < r.errors.size()) out << r.errors[k];
     }
+    out << "," << r.historyMetrics.size();
+    for (const std::vector<double>* column : {&r.spreads, &r.errorSes}) {
+      for (std::size_t k = 0; k < metricNames_.size(); ++k) {
+        out << ",";
+        if (k < column->size()) out << (*column)[k];
+      }
+    }
     out << ",";
     if (r.failure.empty()) out << r.error;
     out << "," << (r.reference ? 1 : 0) << "," << (r.pareto ? 1 : 0) << "," << csvField(r.failure)
         << "\n";
+  }
+  if (!out) throw InputError(path, "write failed (disk full?)");
+}
+
+void Study::writeHistoriesCsv(const std::string& path) const {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw InputError(path, "cannot write file");
+  out.precision(9);
+  out << "variant,history,youngs_modulus_factor";
+  for (const std::string& m : metricNames_) out << "," << m;
+  out << "\n";
+  for (const VariantResult& r : results_) {
+    for (std::size_t h = 0; h < r.historyMetrics.size(); ++h) {
+      out << csvField(r.variant.label()) << "," << h << ","
+          << 1 + kHistoryPerturbation * static_cast<double>(h);
+      for (double v : r.historyMetrics[h]) out << "," << v;
+      out << "\n";
+    }
   }
   if (!out) throw InputError(path, "write failed (disk full?)");
 }

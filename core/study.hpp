@@ -62,16 +62,35 @@ struct VariantResult {
   double setup_s = 0;  // lattice, bonds and bodies [s]
   double wall_s = 0;   // stepping only [s]
   double bondUpdates = 0;
-  std::vector<double> metrics;  // studyMetricNames(kind) order
+  std::vector<double> metrics;  // studyMetricNames(kind) order; the mean over the histories
   std::vector<double> errors;   // relative error of each metric against the reference
-  double error = 0;             // the largest of `errors` (the chart's y)
-  bool reference = false;       // the variant the errors are measured against
-  bool pareto = false;          // non-dominated in (wall_s, error)
-  std::string failure;          // non-empty: the variant could not run (message)
+  // Histories (Study's `histories` > 1): each history's metrics; `spreads` is the standard
+  // deviation of one history's metric, `errorSes` the standard error of each relative error
+  // (both 0 with one history). setup_s and wall_s are then the means over the histories.
+  std::vector<std::vector<double>> historyMetrics;
+  std::vector<double> spreads;
+  std::vector<double> errorSes;
+  double error = 0;        // the largest of `errors` (the chart's y)
+  bool reference = false;  // the variant the errors are measured against
+  bool pareto = false;     // non-dominated in (wall_s, error)
+  std::string failure;     // non-empty: the variant could not run (message)
 };
 
 // Runs one scene to its end and measures the kind's metrics.
 VariantResult runStudyVariant(const Scene& scene, StudyKind kind);
+
+// Fracture is a threshold process: a change of round-off size (summation order, precision, a
+// modulus 1e-6 higher) gives another, equally valid fracture history with other loads once
+// bonds break. A variant is therefore judged on an ensemble: history h runs with Young's
+// modulus (1 + kHistoryPerturbation h) times the variant's, which moves wave speeds by 5e-7
+// and nothing a single run could resolve, but lets the histories diverge.
+inline constexpr double kHistoryPerturbation = 1e-6;
+// Sets r.metrics to the mean of r.historyMetrics and r.spreads to their standard deviation
+// (n - 1 in the denominator; 0 for one history).
+void poolHistories(VariantResult& r);
+// Histories per variant for the difference of two ensemble means to resolve `tolerance`
+// (relative) at two standard errors, given one history's spread: 8 (spread / (tol |mean|))^2.
+long historiesToResolve(double spread, double mean, double tolerance);
 
 // Indices i for which no j has cost_j <= cost_i and error_j <= error_i with one strictly less.
 std::vector<bool> paretoFront(const std::vector<double>& cost, const std::vector<double>& error);
@@ -80,27 +99,31 @@ std::vector<bool> paretoFront(const std::vector<double>& cost, const std::vector
 std::size_t finestVariant(const std::vector<VariantResult>& results);
 // Relative error |v - r| / |r| (|v - r| when r == 0).
 double relativeError(double value, double reference);
-// Fills errors, error, reference and pareto. `analytical` holds one reference value per metric
-// (NaN: take that metric from the finest variant); empty: every metric from the finest.
-// Returns a one-line description of the reference.
+// Fills errors, errorSes, error, reference and pareto. `analytical` holds one reference value
+// per metric (NaN: take that metric from the finest variant); empty: every metric from the
+// finest. Returns a one-line description of the reference.
 std::string evaluateStudy(std::vector<VariantResult>& results,
                           const std::vector<std::string>& metricNames,
                           const std::vector<double>& analytical = {});
 
 class Study {
  public:
-  // Throws InputError when the base scene does not load.
-  Study(std::string scenePath, std::vector<std::string> baseOverrides, std::vector<StudyAxis> axes);
+  // Throws InputError when the base scene does not load. Each variant runs `histories` times
+  // (kHistoryPerturbation above).
+  Study(std::string scenePath, std::vector<std::string> baseOverrides, std::vector<StudyAxis> axes,
+        int histories = 1);
 
   StudyKind kind() const { return kind_; }
   const std::vector<StudyAxis>& axes() const { return axes_; }
   const std::vector<StudyVariant>& variants() const { return variants_; }
+  int histories() const { return histories_; }
   const std::vector<std::string>& metricNames() const { return metricNames_; }
   // Reference values known in closed form (bar pulse: sqrt(E / rho)); NaN where none.
   std::vector<double> analyticalReference() const;
 
   // Runs every variant in order (one at a time; OpenMP inside each), then evaluates errors
   // and the Pareto front. `progress` is called after each variant.
+  // With several histories it is called after each history, with that history's result.
   using Progress = std::function<void(std::size_t index, std::size_t count, const VariantResult&)>;
   void run(const Progress& progress = {});
 
@@ -110,12 +133,15 @@ class Study {
 
   // DIR/study.csv: one row per variant (varied keys, sizes, cost, metrics, errors, flags).
   void writeCsv(const std::string& path) const;
+  // One row per history and variant: its modulus factor and metrics (to pool with others).
+  void writeHistoriesCsv(const std::string& path) const;
 
  private:
   std::string scenePath_;
   std::vector<std::string> baseOverrides_;
   std::vector<StudyAxis> axes_;
   std::vector<StudyVariant> variants_;
+  int histories_ = 1;
   Scene base_;
   StudyKind kind_ = StudyKind::Generic;
   std::vector<std::string> metricNames_;

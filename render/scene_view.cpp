@@ -513,7 +513,7 @@ void SceneView::Impl::updateParticles(const Snapshot& s) {
     } else {
       // Interior intact particles are hidden by the surface layer; with the clip plane on,
       // the layer just behind the cut becomes the visible cross-section.
-      show = isDamaged || surface[i] != 0;
+      show = isDamaged || surface[i] != 0 || !options.cullHidden;
       if (!show && clipOn) {
         const double y = s.positions[3 * i + 1];
         show = y >= yMid && y < yMid + 1.01 * dx;

@@ -28,6 +28,7 @@ struct ViewOptions {
   bool showEdges = false;         // panel edges on the body surface
   bool wireframe = false;         // body as wireframe
   bool hideIntact = false;        // show only damaged and detached particles
+  bool cullHidden = true;         // false: send interior intact particles too (a check)
   double damageThreshold = 0.05;  // damage below this counts as intact [0,1]
   bool clipPlane = false;         // cut the ice and body at the plane y = y_mid of the ice
   bool showChart = true;          // load chart strip at the bottom

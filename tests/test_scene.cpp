@@ -62,6 +62,14 @@ TEST(Scene, PhysicallyInvalidValuesSayWhy) {
   EXPECT_NE(errorOf(kValid, {"output.camera=\"top\""}).find("allowed"), std::string::npos);
 }
 
+TEST(Scene, RenderCullingIsOnUnlessTheSceneTurnsItOff) {
+  EXPECT_TRUE(test::modelFromToml(kValid)->scene.output.renderCulling);
+  EXPECT_FALSE(
+      test::modelFromToml(kValid, {"output.render_culling=false"})->scene.output.renderCulling);
+  EXPECT_NE(errorOf(kValid, {"output.render_culling=3"}).find("output.render_culling"),
+            std::string::npos);
+}
+
 TEST(Scene, UnstableDtIsAllowedOnlyWhenAsked) {
   const auto model = test::modelFromToml(kValid, {"time.dt=1e-5", "time.allow_unstable_dt=true"});
   EXPECT_GT(model->time.dt, model->time.stableBound);

@@ -1,12 +1,17 @@
-// Study object: variant expansion, short keys, error against the finest variant, Pareto front.
+// Study object: variant expansion, short keys, error against the finest variant, Pareto front,
+// histories pooled into ensemble means with standard errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "core/errors.hpp"
 #include "core/study.hpp"
+#include "test_support.hpp"
 
 using namespace propice;
+namespace fs = std::filesystem;
 
 TEST(Study, AxesExpandToTheCartesianProductLastAxisFastest) {
   const std::vector<StudyAxis> axes = {parseStudyAxis("dx=4e-3,3e-3"), parseStudyAxis("m=2,3,4")};
@@ -96,4 +101,64 @@ TEST(Study, ErrorsAgainstTheFinestVariant) {
   EXPECT_FALSE(rs[2].reference);
   EXPECT_NEAR(rs[0].error, 0.25, 1e-12);
   EXPECT_DOUBLE_EQ(relativeError(0.1, 0.0), 0.1);
+}
+
+TEST(Study, HistoriesPoolToMeanSpreadAndStandardErrors) {
+  VariantResult a = made(2e-3, 3, 10, {});
+  a.historyMetrics = {{1.0, -10}, {3.0, -14}};
+  poolHistories(a);
+  EXPECT_DOUBLE_EQ(a.metrics[0], 2.0);
+  EXPECT_DOUBLE_EQ(a.metrics[1], -12.0);
+  EXPECT_DOUBLE_EQ(a.spreads[0], std::sqrt(2.0));  // n - 1 in the denominator
+  EXPECT_DOUBLE_EQ(a.spreads[1], std::sqrt(8.0));
+  VariantResult b = made(4e-3, 3, 1, {});
+  b.historyMetrics = {{2.5, -12}, {2.5, -12}, {2.5, -12}, {2.5, -12}};
+  poolHistories(b);
+  EXPECT_DOUBLE_EQ(b.spreads[0], 0.0);
+  std::vector<VariantResult> rs = {a, b};
+  evaluateStudy(rs, {"Mx", "Fx"});
+  ASSERT_TRUE(rs[0].reference);  // the finer one
+  EXPECT_EQ(rs[0].errorSes, (std::vector<double>{0.0, 0.0}));
+  EXPECT_NEAR(rs[1].errors[0], 0.25, 1e-12);
+  // b's own spread is 0: the standard error is the reference mean's, sd / sqrt(2) / |mean|.
+  EXPECT_NEAR(rs[1].errorSes[0], 1.0 / 2.0, 1e-12);
+  EXPECT_NEAR(rs[1].errorSes[1], 2.0 / 12.0, 1e-12);
+  // 8 % spread, 2 % at two standard errors of a difference: 8 (0.08 / 0.02)^2 = 128.
+  EXPECT_EQ(historiesToResolve(0.08, 1.0, 0.02), 128);
+  EXPECT_EQ(historiesToResolve(0.0, 1.0, 0.02), 1);
+}
+
+// End to end on a small milling scene: each history is a run of its own with the modulus
+// perturbed, so the histories differ, and the study pools them.
+TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
+  std::string toml = test::miniMillingScene("");
+  const std::string rel = "../assets/";
+  toml.replace(toml.find(rel), rel.size(), std::string(PROPICE_SOURCE_DIR) + "/assets/");
+  const fs::path dir = fs::temp_directory_path() / "propice_study_histories_test";
+  fs::create_directories(dir);
+  const fs::path scene = dir / "mini.toml";
+  std::ofstream(scene) << "name = \"mini\"\n" << toml;
+  Study study(scene.string(), {"time.duration=6e-4"}, {}, 3);
+  std::size_t calls = 0;
+  study.run([&](std::size_t, std::size_t n, const VariantResult& r) {
+    EXPECT_EQ(n, 3u);
+    EXPECT_TRUE(r.failure.empty()) << r.failure;
+    ++calls;
+  });
+  EXPECT_EQ(calls, 3u);
+  ASSERT_EQ(study.results().size(), 1u);
+  const VariantResult& r = study.results()[0];
+  ASSERT_EQ(r.historyMetrics.size(), 3u);
+  EXPECT_NE(r.historyMetrics[0][2], r.historyMetrics[1][2]);  // mean thrust differs
+  double mean = 0;
+  for (const auto& h : r.historyMetrics) mean += h[2] / 3;
+  EXPECT_NEAR(r.metrics[2], mean, 1e-12 * std::abs(mean));
+  EXPECT_GT(r.spreads[2], 0.0);
+  study.writeHistoriesCsv((dir / "histories.csv").string());
+  std::ifstream in(dir / "histories.csv");
+  std::string line;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 4u);  // header and three histories
+  fs::remove_all(dir);
 }

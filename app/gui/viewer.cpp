@@ -432,7 +432,10 @@ struct Viewer::Impl {
     view.reset();
     ViewOptions vo = viewOptions;
     vo.title = r.scene.name;
-    if (!sameScene) vo.camera = options.camera.empty() ? r.scene.output.camera : options.camera;
+    if (!sameScene) {
+      vo.camera = options.camera.empty() ? r.scene.output.camera : options.camera;
+      vo.cullHidden = r.scene.output.renderCulling;
+    }
     const GlRect rect = sceneRect();
     vo.width = std::max(16, rect.width);
     vo.height = std::max(16, rect.height);
@@ -965,6 +968,10 @@ struct Viewer::Impl {
     helpMarker("Damage below this counts as intact and is drawn grey.");
     changed |= ImGui::Checkbox("Hide intact ice", &o.hideIntact);
     changed |= ImGui::Checkbox("Clip plane through the cut", &o.clipPlane);
+    changed |= ImGui::Checkbox("Draw only visible particles", &o.cullHidden);
+    helpMarker(
+        "Interior intact particles are hidden by the surface layer and are not sent to "
+        "the renderer; clear this to send every particle (slower, the same picture).");
     changed |= ImGui::Checkbox("Panels as wireframe", &o.wireframe);
     changed |= ImGui::Checkbox("Panel edges", &o.showEdges);
     changed |= ImGui::Checkbox("Particles as spheres", &o.pointsAsSpheres);

@@ -242,6 +242,30 @@ TEST_F(RenderTest, HideIntactSendsOnlyDamagedAndDetached) {
   EXPECT_EQ(view.visibleParticleCount(), damaged);
 }
 
+// Culling is only worth having if it hides nothing: with it off every particle is sent, and
+// the picture is the same but for the few pixels where interior points show through the gaps
+// between surface points at the silhouette.
+TEST_F(RenderTest, CullingSendsFewerParticlesForTheSamePicture) {
+  const int w = 640, h = 360;
+  OffscreenContext context(w, h);
+  const Snapshot s = blockSnapshot();
+  std::array<Image, 2> images;
+  std::array<std::size_t, 2> sent{};
+  for (int cull = 0; cull < 2; ++cull) {
+    ViewOptions o = sideOptions(w, h);
+    o.cullHidden = cull == 1;
+    SceneView view({cubeMesh(0.1, 4)}, o);
+    view.update(s, OverlayText{15, 1, ""});
+    view.render(context);
+    images[cull] = FrameWriter().capture(view.renderWindow());
+    sent[cull] = view.visibleParticleCount();
+  }
+  EXPECT_EQ(sent[0], s.particleCount());
+  EXPECT_LT(sent[1], s.particleCount() * 3 / 4);
+  const ImageDifference d = compareImages(images[0], images[1], 24);
+  EXPECT_LE(d.differingFraction, 0.002) << d.differingPixels << " pixels differ";
+}
+
 TEST_F(RenderTest, EveryCameraPresetRendersAndUnknownOnesAreRejected) {
   OffscreenContext context(320, 180);
   const Snapshot s = blockSnapshot();
