@@ -2,7 +2,8 @@
 // usage: render_bench [--particles N] [--frames F] [--size WxH] [--camera NAME] [--out DIR]
 //                     [--flat] (no sphere impostors) [--clip] [--hide-intact]
 //                     [--png-level 0..9] [--damage-all] (every particle damaged: nothing can be
-//                     culled)
+//                     culled) [--no-cull] (send every particle: the scene's output.render_culling
+//                     = false, the peer that culling is measured against)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   std::size_t particles = 100000;
   int frames = 20, width = 1280, height = 720, pngLevel = 1;
   std::string camera = "iso", out = "/tmp/propice_render_bench";
-  bool flat = false, clip = false, hideIntact = false, damageAll = false;
+  bool flat = false, clip = false, hideIntact = false, damageAll = false, noCull = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
       hideIntact = true;
     } else if (a == "--damage-all") {
       damageAll = true;
+    } else if (a == "--no-cull") {
+      noCull = true;
     } else if (a == "--png-level") {
       pngLevel = std::stoi(next());
     } else if (a == "--flat") {
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
   options.pointsAsSpheres = !flat;
   options.clipPlane = clip;
   options.hideIntact = hideIntact;
+  options.cullHidden = !noCull;
   options.chartDuration_s = 0.03;
   propice::SceneView view({demo.propeller}, options);
   propice::FrameWriter writer(pngLevel);
