@@ -81,7 +81,7 @@ IceSpec readIce(TableReader r) {
   ice.cylinderAxis = axis[0] - 'x';
   ice.latticeAtOrigin = r.string("lattice", "centered", {"centered", "origin"}) == "origin";
   ice.autoExtent = r.string("extent", "block", {"block", "auto"}) == "auto";
-  ice.autoMarginHorizons = r.number("auto_margin_horizons", 3, 1, 100);
+  ice.autoMarginHorizons = r.number("auto_margin_horizons", IceSpec{}.autoMarginHorizons, 1, 100);
   ice.autoHoldUpstreamOnly =
       r.string("auto_held_faces", "upstream", {"upstream", "all"}) == "upstream";
   ice.size = r.vec3("size", std::nullopt);

@@ -27,7 +27,9 @@ struct IceSpec {
   // the run (swept volume plus feed travel), plus `autoMarginHorizons` horizons; the cut
   // faces upstream of the cut are held like the far face (core/reach.hpp).
   bool autoExtent = false;
-  double autoMarginHorizons = 3;
+  // 4 from the study in docs/model-no-more.md (session 4): with free lateral faces, k = 3
+  // moved the peak torque by 7-8 % in runs of one blade passage; k = 4 keeps it within 2.2 %.
+  double autoMarginHorizons = 4;
   // Which cut faces of the auto domain are held: only the upstream ones (the default: those
   // the feed carries into the cut; the lateral and downstream faces are free), or all of
   // them. Holding all biased the revolution-mean torque by -14 % (docs/model-no-more.md).
