@@ -71,6 +71,7 @@ struct ConvergenceArgs {
   std::vector<std::string> vary;
   std::string precision;
   int histories = 1;
+  bool keepLoads = false;
   std::string out = "study";
 };
 
@@ -168,6 +169,7 @@ int runConvergence(const ConvergenceArgs& args) {
   for (const std::string& v : args.vary) axes.push_back(parseStudyAxis(v));
   if (!args.precision.empty()) axes.push_back(parseStudyAxis("precision=" + args.precision));
   Study study(args.scene, args.overrides, axes, args.histories);
+  if (args.keepLoads) study.keepLoadsIn((fs::path(args.out) / "loads").string());
   fs::create_directories(args.out);
   std::fprintf(stderr, "study convergence: %s, %zu variants x %d histories\n",
                study.baseScene().name.c_str(), study.variants().size(), study.histories());
@@ -486,6 +488,8 @@ void addStudyCommands(CLI::App& cli, CommandRegistry& registry) {
                 "history; reports ensemble means, spreads and standard errors")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  c->add_flag("--keep-loads", conv->keepLoads,
+              "write every run's load history to OUT/loads/v<variant>_h<history>.csv");
   c->add_option("--out", conv->out, "output directory")->capture_default_str();
   registry.add(c, [conv] { return runConvergence(*conv); });
 

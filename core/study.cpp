@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "core/integrator.hpp"
+#include "core/load_csv.hpp"
 #include "core/run_summary.hpp"
 
 namespace propice {
@@ -213,7 +214,7 @@ FinishedRun runToEnd(const Scene& scene,
   return run;
 }
 
-VariantResult runStudyVariant(const Scene& scene, StudyKind kind) {
+VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath) {
   VariantResult r;
   // Bar pulse: timed between a quarter of the window and its end, the window closing before
   // the pulse (two widths of it) reaches the bar's +x end.
@@ -243,6 +244,10 @@ VariantResult runStudyVariant(const Scene& scene, StudyKind kind) {
   });
   const Model& model = *run.model;
   const State& state = run.state;
+  if (!loadsPath.empty()) {
+    LoadCsvWriter csv(loadsPath, model);
+    for (const LoadSample& s : state.loads.history()) csv.write(s);
+  }
   r.particles = model.particleCount();
   r.bonds = model.bonds.size();
   r.steps = static_cast<long>(state.step);
@@ -437,7 +442,14 @@ void Study::run(const Progress& progress) {
       try {
         Scene scene = loadScene(scenePath_, overrides);
         scene.ice.youngsModulus *= 1 + kHistoryPerturbation * h;
-        r = runStudyVariant(scene, kind_);
+        std::string loads;
+        if (!loadsDir_.empty()) {
+          std::filesystem::create_directories(loadsDir_);
+          loads = (std::filesystem::path(loadsDir_) /
+                   ("v" + std::to_string(i) + "_h" + std::to_string(h) + ".csv"))
+                      .string();
+        }
+        r = runStudyVariant(scene, kind_, loads);
       } catch (const InputError& e) {
         r.failure = e.what();
       }

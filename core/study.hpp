@@ -76,8 +76,10 @@ struct VariantResult {
   std::string failure;     // non-empty: the variant could not run (message)
 };
 
-// Runs one scene to its end and measures the kind's metrics.
-VariantResult runStudyVariant(const Scene& scene, StudyKind kind);
+// Runs one scene to its end and measures the kind's metrics; with `loadsPath` it also writes
+// the run's load history there (loads.csv format).
+VariantResult runStudyVariant(const Scene& scene, StudyKind kind,
+                              const std::string& loadsPath = "");
 
 // Fracture is a threshold process: a change of round-off size (summation order, precision, a
 // modulus 1e-6 higher) gives another, equally valid fracture history with other loads once
@@ -117,6 +119,8 @@ class Study {
   const std::vector<StudyAxis>& axes() const { return axes_; }
   const std::vector<StudyVariant>& variants() const { return variants_; }
   int histories() const { return histories_; }
+  // Keep every run's load history as DIR/v<variant>_h<history>.csv (empty: keep none).
+  void keepLoadsIn(std::string dir) { loadsDir_ = std::move(dir); }
   const std::vector<std::string>& metricNames() const { return metricNames_; }
   // Reference values known in closed form (bar pulse: sqrt(E / rho)); NaN where none.
   std::vector<double> analyticalReference() const;
@@ -142,6 +146,7 @@ class Study {
   std::vector<StudyAxis> axes_;
   std::vector<StudyVariant> variants_;
   int histories_ = 1;
+  std::string loadsDir_;
   Scene base_;
   StudyKind kind_ = StudyKind::Generic;
   std::vector<std::string> metricNames_;

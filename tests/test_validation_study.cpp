@@ -139,6 +139,7 @@ TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
   const fs::path scene = dir / "mini.toml";
   std::ofstream(scene) << "name = \"mini\"\n" << toml;
   Study study(scene.string(), {"time.duration=6e-4"}, {}, 3);
+  study.keepLoadsIn((dir / "loads").string());
   std::size_t calls = 0;
   study.run([&](std::size_t, std::size_t n, const VariantResult& r) {
     EXPECT_EQ(n, 3u);
@@ -160,5 +161,8 @@ TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
   std::size_t rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 4u);  // header and three histories
+  for (int h = 0; h < 3; ++h) {
+    EXPECT_TRUE(fs::exists(dir / "loads" / ("v0_h" + std::to_string(h) + ".csv"))) << h;
+  }
   fs::remove_all(dir);
 }
