@@ -38,4 +38,10 @@ std::vector<Vec3> initialVelocities(const Scene& scene, const std::vector<Vec3>&
   return v;
 }
 
+Vec3 rigidVelocity(const Scene& scene) {
+  const bool fed = scene.boundary.feedVelocity.squaredNorm() > 0;
+  return fed && scene.boundary.feedWholeBlock ? scene.boundary.feedVelocity
+                                              : scene.ice.initialVelocity;
+}
+
 }  // namespace propice

@@ -18,4 +18,8 @@ std::vector<std::uint8_t> heldParticles(const BoundarySpec& boundary,
 std::vector<Vec3> initialVelocities(const Scene& scene, const std::vector<Vec3>& reference,
                                     const std::vector<std::uint8_t>& held);
 
+// The velocity every particle has while the ice moves as one rigid body: the feed velocity
+// when the whole block is fed, else the ice's initial velocity.
+Vec3 rigidVelocity(const Scene& scene);
+
 }  // namespace propice

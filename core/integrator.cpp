@@ -1,12 +1,36 @@
 // Velocity Verlet step with supports, contact and load sampling, and the initial state.
 #include "core/integrator.hpp"
 
+#include <cmath>
+
 #include "core/boundary.hpp"
 #include "core/pmb_forces.hpp"
 
 namespace propice {
 
 namespace {
+
+// The absorbing layer (ice.auto_absorbing_horizons): each layer particle's velocity relative
+// to the rigid motion decays by exp(-rate dt/2) per half step, unconditionally stable however
+// large rate dt is. The momentum it takes is the far field's reaction, booked like the
+// supports'.
+void absorb(const Model& model, State& state, double halfDt) {
+  const Vec3 rigid = rigidVelocity(model.scene);
+  const std::size_t n = model.particleCount();
+  double px = 0, py = 0, pz = 0;
+#pragma omp parallel for schedule(static) reduction(+ : px, py, pz)
+  for (std::size_t i = 0; i < n; ++i) {
+    const float rate = model.absorbRate[i];
+    if (rate == 0) continue;
+    const Vec3 before = state.velocity[i];
+    state.velocity[i] = rigid + std::exp(-rate * halfDt) * (before - rigid);
+    const Vec3 change = state.velocity[i] - before;
+    px += change.x();
+    py += change.y();
+    pz += change.z();
+  }
+  state.supportImpulseOnIce += model.particleMass * Vec3(px, py, pz);
+}
 
 // Held particles move at the feed velocity whatever their bonds pull; what the bonds pull
 // on them is the support's reaction, booked for the momentum balance.
@@ -22,6 +46,7 @@ void halfKick(const Model& model, State& state, double halfDt) {
       state.velocity[i] += (halfDt * inverseMass) * state.force[i];
     }
   }
+  if (!model.absorbRate.empty()) absorb(model, state, halfDt);
   state.supportImpulseOnIce -= halfDt * state.heldForce;
   state.contactImpulseOnIce += halfDt * state.indenterForce.force;
   for (std::size_t b = 0; b < model.bodies.size(); ++b) {

@@ -25,6 +25,44 @@ std::string seconds(double s) {
   o << s << " s";
   return o.str();
 }
+// The absorbing layer's damping rate per reference particle (empty without a layer): 0 inside,
+// rising as s^2 across the outer `a` horizons of the margin (s from 0 to 1, in quarter-horizon
+// steps found by classifying the reach at smaller margins) to c_max = 3 c_p ln(1/R) / (2 a
+// delta), the graded-layer rate that lets a P wave through the layer and back with an
+// amplitude R = 1 %; c_p is the P-wave speed of the bond-based solid (nu = 1/4).
+std::vector<float> absorbingLayer(const Model& model, const Vec3& iceVelocity,
+                                  const std::vector<ReachClass>& reach) {
+  const IceSpec& ice = model.scene.ice;
+  const double a = ice.autoAbsorbingHorizons;
+  if (!(a > 0)) return {};
+  const double horizon = model.material.horizon;
+  const double duration = *model.scene.time.duration;
+  const double pWaveSpeed = std::sqrt(1.2 * ice.youngsModulus / ice.density);
+  const double maxRate = 3 * pWaveSpeed * std::log(100.0) / (2 * a * horizon);
+  const int levels = std::max(1, static_cast<int>(std::ceil(4 * a)));
+  std::vector<float> rate(model.reference.size(), 0.0f);
+  std::vector<std::uint8_t> placed(model.reference.size(), 0);
+  for (std::size_t i = 0; i < reach.size(); ++i) placed[i] = reach[i] == ReachClass::Outside;
+  // Level j: within (k - a (1 - j / levels)) horizons of the reach; a particle first found
+  // inside at level j lies at depth s = j / levels into the layer.
+  for (int j = 0; j < levels; ++j) {
+    const double within = (ice.autoMarginHorizons - a * (1.0 - double(j) / levels)) * horizon;
+    // classifyReach calls "Free" what lies within (margin - one horizon).
+    const std::vector<ReachClass> inside = classifyReach(model.reference, model.bodies, iceVelocity,
+                                                         duration, within + horizon, horizon);
+    const double s = double(j) / levels;
+    for (std::size_t i = 0; i < reach.size(); ++i) {
+      if (placed[i] || inside[i] != ReachClass::Free) continue;
+      rate[i] = static_cast<float>(maxRate * s * s);
+      placed[i] = 1;
+    }
+  }
+  for (std::size_t i = 0; i < reach.size(); ++i) {
+    if (!placed[i]) rate[i] = static_cast<float>(maxRate);  // the outermost quarter horizon
+  }
+  return rate;
+}
+
 // ice.extent = "auto": drop the particles no body can reach (plus the margin) and hold the
 // last horizon of what is kept, where the block was cut.
 void keepReachablePart(Model& model) {
@@ -57,14 +95,17 @@ void keepReachablePart(Model& model) {
     ahead = classifyReach(moved, model.bodies, iceVelocity, *scene.time.duration,
                           scene.ice.autoMarginHorizons * horizon, horizon);
   }
+  const std::vector<float> absorb = absorbingLayer(model, iceVelocity, reach);
   std::vector<Vec3> kept;
   std::vector<std::uint8_t> held;
+  std::vector<float> rate;
   for (std::size_t i = 0; i < model.reference.size(); ++i) {
     if (reach[i] == ReachClass::Outside) continue;
     kept.push_back(model.reference[i]);
     const bool heldFace =
         reach[i] == ReachClass::Held && (ahead.empty() || ahead[i] == ReachClass::Free);
     held.push_back(model.held[i] || heldFace ? 1 : 0);
+    if (!absorb.empty()) rate.push_back(held.back() ? 0.0f : absorb[i]);
   }
   if (kept.empty()) {
     throw InputError(scene.sourcePath + ": ice.extent",
@@ -72,6 +113,7 @@ void keepReachablePart(Model& model) {
   }
   model.reference = std::move(kept);
   model.held = std::move(held);
+  model.absorbRate = std::move(rate);
 }
 
 }  // namespace
@@ -116,6 +158,7 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
   std::vector<std::uint32_t> order = localityOrder(model->reference, mat.dx);
   applyOrder(model->reference, order);
   applyOrder(model->held, order);
+  if (!model->absorbRate.empty()) applyOrder(model->absorbRate, order);
   model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
 
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {

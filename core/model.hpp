@@ -23,6 +23,9 @@ struct Model {
   PmbMaterial material;
   std::vector<Vec3> reference;     // particle reference positions [m]
   std::vector<std::uint8_t> held;  // 1: moves with the feed velocity (boundary condition)
+  // Per particle, the rate [1/s] at which the absorbing layer damps its velocity toward the
+  // rigid motion (ice.auto_absorbing_horizons); empty: no layer.
+  std::vector<float> absorbRate;
   BondList bonds;
   std::vector<RigidBody> bodies;
   TimeStepInfo time;

@@ -27,6 +27,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/boundary.hpp"
 #include "core/lattice_stencil.hpp"
 #include "core/pmb_forces.hpp"
 #include "core/pmb_row_pass.hpp"
@@ -277,14 +278,6 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
     mine.v[2] += out.force[2];
     mine.v[3] = std::min(mine.v[3], out.minStretch);
   }
-}
-
-// The velocity every particle has while the ice moves as one rigid body: the feed velocity
-// when the whole block is fed, else the ice's initial velocity.
-Vec3 rigidVelocity(const Scene& scene) {
-  const bool fed = scene.boundary.feedVelocity.squaredNorm() > 0;
-  return fed && scene.boundary.feedWholeBlock ? scene.boundary.feedVelocity
-                                              : scene.ice.initialVelocity;
 }
 
 // Updates the active flags and the evaluated rows; returns the row mask, or nullptr when

@@ -59,6 +59,9 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   std::size_t held = 0;
   for (auto h : model.held) held += h;
   j["held_particles"] = held;
+  std::size_t absorbing = 0;
+  for (float r : model.absorbRate) absorbing += r > 0;
+  j["absorbing_particles"] = absorbing;
   j["dx_m"] = model.material.dx;
   j["horizon_m"] = model.material.horizon;
   j["micromodulus_N_per_m6"] = model.material.micromodulus;

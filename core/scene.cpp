@@ -84,6 +84,12 @@ IceSpec readIce(TableReader r) {
   ice.autoMarginHorizons = r.number("auto_margin_horizons", IceSpec{}.autoMarginHorizons, 1, 100);
   ice.autoHoldUpstreamOnly =
       r.string("auto_held_faces", "upstream", {"upstream", "all"}) == "upstream";
+  ice.autoAbsorbingHorizons = r.number("auto_absorbing_horizons", 0, 0, 100);
+  if (ice.autoAbsorbingHorizons >= ice.autoMarginHorizons) {
+    throw InputError(r.where("auto_absorbing_horizons"),
+                     "the absorbing layer lies inside the margin: give less than "
+                     "auto_margin_horizons");
+  }
   ice.size = r.vec3("size", std::nullopt);
   for (int k = 0; k < 3; ++k) {
     if (!(ice.size[k] > 0)) throw InputError(r.where("size"), "every edge must be > 0 [m]");

@@ -34,6 +34,11 @@ struct IceSpec {
   // the feed carries into the cut; the lateral and downstream faces are free), or all of
   // them. Holding all biased the revolution-mean torque by -14 % (docs/model-no-more.md).
   bool autoHoldUpstreamOnly = true;
+  // Absorbing layer of the auto domain [horizons; 0: none]: the outer part of the margin, at
+  // the cut faces, damps each particle's velocity toward the rigid motion with a rate rising
+  // as the square of the depth into the layer, so that stress waves leave the domain as they
+  // would leave into the missing ice instead of reflecting from its cut faces.
+  double autoAbsorbingHorizons = 0;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]

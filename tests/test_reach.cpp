@@ -1,9 +1,15 @@
 // The auto-sized ice domain (core/reach.hpp, ice.extent = "auto"): it keeps fewer particles
 // than the block and holds cut faces: by default (auto_held_faces = "upstream") only those
-// the feed carries into the cut, with "all" every one.
+// the feed carries into the cut, with "all" every one; an optional absorbing layer damps the
+// outer horizons of the margin.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
 #include "core/model.hpp"
+#include "core/run_summary.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -56,4 +62,62 @@ TEST(Reach, UpstreamHoldsOnlyTheFacesTheFeedBringsIn) {
   }
   EXPECT_GT(xHeld / static_cast<double>(heldUp),
             xAll / static_cast<double>(upstream->particleCount()));
+}
+
+// The absorbing layer: no damping in the inner domain, a rate that rises toward the cut faces
+// (the outer horizons of the margin), none on held particles; refused unless inside the margin.
+TEST(Reach, AbsorbingLayerRisesTowardTheCutFaces) {
+  const auto plain = millingModel({"ice.extent=auto"});
+  EXPECT_TRUE(plain->absorbRate.empty());
+  const auto layered = millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=2"});
+  ASSERT_EQ(layered->absorbRate.size(), layered->particleCount());
+  ASSERT_EQ(layered->particleCount(), plain->particleCount());
+  std::size_t inLayer = 0;
+  float maxRate = 0;
+  for (std::size_t i = 0; i < layered->particleCount(); ++i) {
+    if (layered->held[i]) {
+      EXPECT_EQ(layered->absorbRate[i], 0.0f);
+    }
+    inLayer += layered->absorbRate[i] > 0;
+    maxRate = std::max(maxRate, layered->absorbRate[i]);
+  }
+  EXPECT_GT(inLayer, 0u);
+  EXPECT_LT(inLayer, layered->particleCount() / 2 + layered->particleCount() / 4);
+  // c_max = 3 c_p ln(100) / (2 a delta), c_p = sqrt(1.2 E / rho).
+  const double cp = std::sqrt(1.2 * 5e9 / 900.0);
+  EXPECT_NEAR(maxRate, 3 * cp * std::log(100.0) / (2 * 2 * layered->material.horizon),
+              1e-3 * maxRate);
+  // The middle of the cut band (front, bottom, centre line: where the blades enter) is not
+  // damped; the outermost lateral particle, on a free cut face, is damped at the full rate.
+  std::size_t cut = 0, lateral = 0;
+  const auto cutScore = [&](std::size_t i) {
+    const Vec3& p = layered->reference[i];
+    return std::abs(p.y()) + p.z() + p.x();
+  };
+  for (std::size_t i = 0; i < layered->particleCount(); ++i) {
+    if (cutScore(i) < cutScore(cut)) cut = i;
+    if (std::abs(layered->reference[i].y()) > std::abs(layered->reference[lateral].y())) {
+      lateral = i;
+    }
+  }
+  EXPECT_EQ(layered->absorbRate[cut], 0.0f);
+  EXPECT_GT(layered->absorbRate[lateral], 0.0f);
+  // Rates come in quarter-horizon steps of s^2: c_max (j / 8)^2 for a = 2.
+  for (float r : layered->absorbRate) {
+    const double j = 8 * std::sqrt(r / maxRate);
+    EXPECT_NEAR(j, std::round(j), 1e-3) << r;
+  }
+  EXPECT_THROW(millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=4"}), InputError);
+}
+
+// The layer takes momentum from the ice; it is booked as the supports' so that the momentum
+// balance still closes.
+TEST(Reach, AbsorbingLayerKeepsTheMomentumBalance) {
+  const auto model =
+      millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=2", "time.duration=8e-4"});
+  State state = makeInitialState(*model);
+  while (static_cast<long>(state.step) < model->time.steps) step(*model, state);
+  const auto summary = runSummary(*model, state, RunTiming{});
+  EXPECT_LT(summary["momentum_balance_residual"].get<double>(), 1e-6);
+  EXPECT_GT(summary["absorbing_particles"].get<std::size_t>(), 0u);
 }
