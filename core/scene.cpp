@@ -84,7 +84,10 @@ IceSpec readIce(TableReader r) {
   ice.autoMarginHorizons = r.number("auto_margin_horizons", IceSpec{}.autoMarginHorizons, 1, 100);
   ice.autoHoldUpstreamOnly =
       r.string("auto_held_faces", "upstream", {"upstream", "all"}) == "upstream";
-  ice.autoAbsorbingHorizons = r.number("auto_absorbing_horizons", 0, 0, 100);
+  // Default: 3 horizons, or what a smaller margin leaves room for (one horizon inside it).
+  const std::optional<double> absorbing = r.optionalNumber("auto_absorbing_horizons", 0, 100);
+  ice.autoAbsorbingHorizons = absorbing.value_or(
+      std::min(IceSpec{}.autoAbsorbingHorizons, std::max(0.0, ice.autoMarginHorizons - 1)));
   if (ice.autoAbsorbingHorizons >= ice.autoMarginHorizons) {
     throw InputError(r.where("auto_absorbing_horizons"),
                      "the absorbing layer lies inside the margin: give less than "

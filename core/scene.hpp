@@ -37,8 +37,10 @@ struct IceSpec {
   // Absorbing layer of the auto domain [horizons; 0: none]: the outer part of the margin, at
   // the cut faces, damps each particle's velocity toward the rigid motion with a rate rising
   // as the square of the depth into the layer, so that stress waves leave the domain as they
-  // would leave into the missing ice instead of reflecting from its cut faces.
-  double autoAbsorbingHorizons = 0;
+  // would leave into the missing ice instead of reflecting from its cut faces. 3 from the
+  // study in docs/model-no-more.md (session 4): without it the first blade entry cracks the
+  // cut band away in every history and the revolution-mean torque is 11-20 % low.
+  double autoAbsorbingHorizons = 3;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]

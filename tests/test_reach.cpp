@@ -67,8 +67,13 @@ TEST(Reach, UpstreamHoldsOnlyTheFacesTheFeedBringsIn) {
 // The absorbing layer: no damping in the inner domain, a rate that rises toward the cut faces
 // (the outer horizons of the margin), none on held particles; refused unless inside the margin.
 TEST(Reach, AbsorbingLayerRisesTowardTheCutFaces) {
-  const auto plain = millingModel({"ice.extent=auto"});
+  const auto plain = millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=0"});
   EXPECT_TRUE(plain->absorbRate.empty());
+  // The default (3 horizons) shrinks to fit a smaller margin instead of refusing it.
+  EXPECT_EQ(millingModel({"ice.extent=auto", "ice.auto_margin_horizons=2"})
+                ->scene.ice.autoAbsorbingHorizons,
+            1.0);
+  EXPECT_EQ(millingModel({"ice.extent=auto"})->scene.ice.autoAbsorbingHorizons, 3.0);
   const auto layered = millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=2"});
   ASSERT_EQ(layered->absorbRate.size(), layered->particleCount());
   ASSERT_EQ(layered->particleCount(), plain->particleCount());
