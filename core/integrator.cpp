@@ -1,8 +1,6 @@
 // Velocity Verlet step with supports, contact and load sampling, and the initial state.
 #include "core/integrator.hpp"
 
-#include <cmath>
-
 #include "core/boundary.hpp"
 #include "core/pmb_forces.hpp"
 
@@ -14,16 +12,16 @@ namespace {
 // to the rigid motion decays by exp(-rate dt/2) per half step, unconditionally stable however
 // large rate dt is. The momentum it takes is the far field's reaction, booked like the
 // supports'.
-void absorb(const Model& model, State& state, double halfDt) {
+void absorb(const Model& model, State& state) {
   const Vec3 rigid = rigidVelocity(model.scene);
   const std::size_t n = model.particleCount();
   double px = 0, py = 0, pz = 0;
 #pragma omp parallel for schedule(static) reduction(+ : px, py, pz)
   for (std::size_t i = 0; i < n; ++i) {
-    const float rate = model.absorbRate[i];
-    if (rate == 0) continue;
+    const double decay = model.absorbHalfStepDecay[i];
+    if (decay == 1) continue;
     const Vec3 before = state.velocity[i];
-    state.velocity[i] = rigid + std::exp(-rate * halfDt) * (before - rigid);
+    state.velocity[i] = rigid + decay * (before - rigid);
     const Vec3 change = state.velocity[i] - before;
     px += change.x();
     py += change.y();
@@ -46,7 +44,7 @@ void halfKick(const Model& model, State& state, double halfDt) {
       state.velocity[i] += (halfDt * inverseMass) * state.force[i];
     }
   }
-  if (!model.absorbRate.empty()) absorb(model, state, halfDt);
+  if (!model.absorbHalfStepDecay.empty()) absorb(model, state);
   state.supportImpulseOnIce -= halfDt * state.heldForce;
   state.contactImpulseOnIce += halfDt * state.indenterForce.force;
   for (std::size_t b = 0; b < model.bodies.size(); ++b) {

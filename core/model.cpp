@@ -207,6 +207,9 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
   time.steps = scene.time.steps
                    ? *scene.time.steps
                    : static_cast<long>(std::ceil(*scene.time.duration / time.dt - 1e-9));
+  for (float rate : model->absorbRate) {
+    model->absorbHalfStepDecay.push_back(std::exp(-rate * (0.5 * time.dt)));
+  }
   return model;
 }
 

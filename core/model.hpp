@@ -26,6 +26,10 @@ struct Model {
   // Per particle, the rate [1/s] at which the absorbing layer damps its velocity toward the
   // rigid motion (ice.auto_absorbing_horizons); empty: no layer.
   std::vector<float> absorbRate;
+  // exp(-absorbRate dt / 2), the layer's velocity decay per half step at time.dt: computed
+  // once, since most of an auto domain's particles lie in the layer and the step would
+  // otherwise call exp for each of them twice a step.
+  std::vector<double> absorbHalfStepDecay;
   BondList bonds;
   std::vector<RigidBody> bodies;
   TimeStepInfo time;

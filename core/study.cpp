@@ -85,6 +85,22 @@ double barSpeed(const Scene& scene) {
   return std::sqrt(scene.ice.youngsModulus / scene.ice.density);
 }
 
+// The standard error of variant r's ensemble mean of metric k (0 with one history).
+double meanStandardError(const VariantResult& r, std::size_t k) {
+  const std::size_t n = r.historyMetrics.size();
+  return n > 1 && k < r.spreads.size() ? r.spreads[k] / std::sqrt(static_cast<double>(n)) : 0.0;
+}
+
+// Opens a CSV file for writing (creating its directory), 9 significant digits.
+std::ofstream openCsvFile(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) throw InputError(path, "cannot write file");
+  out.precision(9);
+  return out;
+}
+
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -362,11 +378,8 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
       reference[k] = analytical[k];
       description << (k ? "; " : "") << metricNames[k] << " analytical " << analytical[k];
     } else if (finest < results.size()) {
-      const VariantResult& f = results[finest];
-      reference[k] = f.metrics[k];
-      if (k < f.spreads.size() && f.historyMetrics.size() > 1) {
-        referenceSe[k] = f.spreads[k] / std::sqrt(static_cast<double>(f.historyMetrics.size()));
-      }
+      reference[k] = results[finest].metrics[k];
+      referenceSe[k] = meanStandardError(results[finest], k);
       description << (k ? "; " : "") << metricNames[k] << " of the finest variant ("
                   << results[finest].variant.label() << ")";
     }
@@ -394,10 +407,7 @@ std::string evaluateStudy(std::vector<VariantResult>& results,
       // The difference of two independent ensemble means; the reference against itself is 0.
       double se = 0;
       if (!r.reference) {
-        const std::size_t n = r.historyMetrics.size();
-        const double own =
-            n > 1 && k < r.spreads.size() ? r.spreads[k] / std::sqrt(static_cast<double>(n)) : 0.0;
-        se = std::hypot(own, referenceSe[k]);
+        se = std::hypot(meanStandardError(r, k), referenceSe[k]);
         if (reference[k] != 0) se /= std::abs(reference[k]);
       }
       r.errorSes.push_back(se);
@@ -431,6 +441,7 @@ std::vector<double> Study::analyticalReference() const {
 void Study::run(const Progress& progress) {
   if (histories_ < 1) throw InputError("histories", "give at least 1");
   results_.clear();
+  if (!loadsDir_.empty()) std::filesystem::create_directories(loadsDir_);
   const std::size_t runs = variants_.size() * static_cast<std::size_t>(histories_);
   for (std::size_t i = 0; i < variants_.size(); ++i) {
     std::vector<std::string> overrides = baseOverrides_;
@@ -444,7 +455,6 @@ void Study::run(const Progress& progress) {
         scene.ice.youngsModulus *= 1 + kHistoryPerturbation * h;
         std::string loads;
         if (!loadsDir_.empty()) {
-          std::filesystem::create_directories(loadsDir_);
           loads = (std::filesystem::path(loadsDir_) /
                    ("v" + std::to_string(i) + "_h" + std::to_string(h) + ".csv"))
                       .string();
@@ -472,7 +482,6 @@ void Study::run(const Progress& progress) {
     if (pooled.failure.empty()) {
       pooled.setup_s = setup;
       pooled.wall_s = wall;
-      pooled.bondUpdates = static_cast<double>(pooled.bonds) * static_cast<double>(pooled.steps);
       poolHistories(pooled);
     }
     results_.push_back(std::move(pooled));
@@ -481,12 +490,7 @@ void Study::run(const Progress& progress) {
 }
 
 void Study::writeCsv(const std::string& path) const {
-  if (!std::filesystem::path(path).parent_path().empty()) {
-    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  }
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path, "cannot write file");
-  out.precision(9);
+  std::ofstream out = openCsvFile(path);
   out << "variant";
   for (const StudyAxis& a : axes_) out << "," << a.key;
   out << ",particles,bonds,steps,dx_m,horizon_factor,dt_s,setup_s,wall_s,bond_updates";
@@ -526,9 +530,7 @@ void Study::writeCsv(const std::string& path) const {
 }
 
 void Study::writeHistoriesCsv(const std::string& path) const {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path, "cannot write file");
-  out.precision(9);
+  std::ofstream out = openCsvFile(path);
   out << "variant,history,youngs_modulus_factor";
   for (const std::string& m : metricNames_) out << "," << m;
   out << "\n";

@@ -87,6 +87,12 @@ TEST(Reach, AbsorbingLayerRisesTowardTheCutFaces) {
     maxRate = std::max(maxRate, layered->absorbRate[i]);
   }
   EXPECT_GT(inLayer, 0u);
+  // The step uses the per-half-step decay, computed once at the model's dt.
+  ASSERT_EQ(layered->absorbHalfStepDecay.size(), layered->particleCount());
+  for (std::size_t i = 0; i < layered->particleCount(); ++i) {
+    EXPECT_DOUBLE_EQ(layered->absorbHalfStepDecay[i],
+                     std::exp(-layered->absorbRate[i] * (0.5 * layered->time.dt)));
+  }
   EXPECT_LT(inLayer, layered->particleCount() / 2 + layered->particleCount() / 4);
   // c_max = 3 c_p ln(100) / (2 a delta), c_p = sqrt(1.2 E / rho).
   const double cp = std::sqrt(1.2 * 5e9 / 900.0);
