@@ -2,6 +2,7 @@
 #include "core/integrator.hpp"
 
 #include "core/boundary.hpp"
+#include "core/fragments.hpp"
 #include "core/pmb_forces.hpp"
 
 namespace propice {
@@ -11,7 +12,9 @@ namespace {
 // The absorbing layer (ice.auto_absorbing_horizons): each layer particle's velocity relative
 // to the rigid motion decays by exp(-rate dt/2) per half step, unconditionally stable however
 // large rate dt is. The momentum it takes is the far field's reaction, booked like the
-// supports'.
+// supports'. Pieces detached from the main block are left alone: the layer stands for the
+// ice beyond the cut faces, which a broken-off piece is no longer attached to (damping them
+// toward the feed drove them into the blades like a piston: session 5, docs/model-no-more.md).
 void absorb(const Model& model, State& state) {
   const Vec3 rigid = rigidVelocity(model.scene);
   const std::size_t n = model.particleCount();
@@ -19,7 +22,7 @@ void absorb(const Model& model, State& state) {
 #pragma omp parallel for schedule(static) reduction(+ : px, py, pz)
   for (std::size_t i = 0; i < n; ++i) {
     const double decay = model.absorbHalfStepDecay[i];
-    if (decay == 1) continue;
+    if (decay == 1 || state.layerDetached[i]) continue;
     const Vec3 before = state.velocity[i];
     state.velocity[i] = rigid + decay * (before - rigid);
     const Vec3 change = state.velocity[i] - before;
@@ -54,6 +57,16 @@ void halfKick(const Model& model, State& state, double halfDt) {
   }
 }
 
+// A union-find over the bonds costs several force evaluations, so the layer's detached flags
+// are refreshed every kLayerFragmentCheckSteps steps, and only when bonds have broken since: a
+// piece that breaks off inside the layer is damped for at most that long (0.3 ms at dx = 5 mm).
+void refreshLayerDetached(const Model& model, State& state) {
+  if (state.layerDetached.empty() || state.step % kLayerFragmentCheckSteps != 0) return;
+  if (state.brokenBonds == state.layerCheckedBrokenBonds) return;
+  state.layerDetached = findFragments(model, state).detached;
+  state.layerCheckedBrokenBonds = state.brokenBonds;
+}
+
 void evaluateForces(const Model& model, State& state) {
   state.heldForce = computeForces(model, state);
   state.indenterForce = applyIndenterForces(model, state, state.time);
@@ -75,6 +88,7 @@ StepStats step(const Model& model, State& state) {
   state.time += dt;
   ++state.step;
   evaluateForces(model, state);
+  refreshLayerDetached(model, state);
   halfKick(model, state, 0.5 * dt);
   stats.sampled = state.loads.sampleIfDue(state.time, model.bodies);
   if (stats.sampled) state.activeHistory.emplace_back(state.time, state.activeFraction);
@@ -90,6 +104,7 @@ State makeInitialState(const Model& model) {
   s.broken.assign(model.bonds.size(), 0);
   s.brokenCount.assign(n, 0);
   s.stretchLimit.assign(n, model.material.criticalStretch);
+  if (!model.absorbHalfStepDecay.empty()) s.layerDetached.assign(n, 0);
   s.work.previousPosition = s.position;
   s.loads.reset(model.bodies, model.scene.output.loadInterval);
   evaluateForces(model, s);

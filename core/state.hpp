@@ -62,8 +62,13 @@ struct State {
   std::vector<std::uint8_t> rowActive;
   double activeFraction = 1;
   std::vector<std::pair<double, double>> activeHistory;
-  double elasticEnergy = 0;     // at the last force evaluation [J]
-  double shortRangeEnergy = 0;  // [J]
+  // Absorbing layer: 1 for particles of pieces detached from the main block, which the layer
+  // leaves alone (it stands for the far field they broke away from); refreshed every
+  // kLayerFragmentCheckSteps steps once bonds have broken. Empty without a layer.
+  std::vector<std::uint8_t> layerDetached;
+  std::size_t layerCheckedBrokenBonds = 0;  // brokenBonds at the last refresh
+  double elasticEnergy = 0;                 // at the last force evaluation [J]
+  double shortRangeEnergy = 0;              // [J]
   // Momentum accounting: the ice's momentum changes only by contact and by the supports.
   Vec3 contactImpulseOnIce = Vec3::Zero();  // [N s]
   Vec3 supportImpulseOnIce = Vec3::Zero();  // [N s]

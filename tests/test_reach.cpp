@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/boundary.hpp"
 #include "core/errors.hpp"
+#include "core/integrator.hpp"
 #include "core/model.hpp"
 #include "core/run_summary.hpp"
 #include "test_support.hpp"
@@ -131,4 +133,53 @@ TEST(Reach, AbsorbingLayerKeepsTheMomentumBalance) {
   const auto summary = runSummary(*model, state, RunTiming{});
   EXPECT_LT(summary["momentum_balance_residual"].get<double>(), 1e-6);
   EXPECT_GT(summary["absorbing_particles"].get<std::size_t>(), 0u);
+}
+
+// The layer stands for the ice beyond the cut faces, so it damps only what is still attached
+// to the main block: a piece that has broken off keeps its own velocity in the layer instead
+// of being driven at the feed velocity into the blades.
+TEST(Reach, AbsorbingLayerLeavesDetachedPiecesAlone) {
+  const auto model = millingModel({"ice.extent=auto", "ice.auto_absorbing_horizons=2"});
+  const auto& rate = model->absorbRate;
+  // Two particles deep in the layer, away from each other.
+  std::vector<std::size_t> order(model->particleCount());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return rate[a] > rate[b]; });
+  const std::size_t loose = order.front();
+  std::size_t attached = order[1];
+  for (std::size_t i : order) {
+    if ((model->reference[i] - model->reference[loose]).norm() > 3 * model->material.horizon) {
+      attached = i;
+      break;
+    }
+  }
+  ASSERT_GT(rate[attached], 0.5f * rate[loose]);
+
+  State state = makeInitialState(*model);
+  // Break every bond of `loose`: a one-particle piece.
+  for (std::size_t i = 0; i < model->particleCount(); ++i) {
+    for (std::uint32_t b = model->bonds.offset[i]; b < model->bonds.offset[i + 1]; ++b) {
+      const std::size_t j = model->bonds.partner[b];
+      if (i != loose && j != loose) continue;
+      state.broken[b] = 1;
+      ++state.brokenCount[i];
+      ++state.brokenCount[j];
+      ++state.brokenBonds;
+    }
+  }
+  // The next step refreshes the layer's detached flags.
+  state.step = kLayerFragmentCheckSteps - 1;
+  const Vec3 rigid = rigidVelocity(model->scene);
+  const Vec3 kick(0.0, 2.0, 0.0);
+  state.velocity[loose] = rigid + kick;
+  state.velocity[attached] = rigid + kick;
+  step(*model, state);  // flags refreshed at its end
+  state.velocity[loose] = rigid + kick;
+  state.velocity[attached] = rigid + kick;
+  step(*model, state);
+
+  ASSERT_EQ(state.layerDetached[loose], 1);
+  EXPECT_EQ(state.layerDetached[attached], 0);
+  EXPECT_NEAR((state.velocity[loose] - rigid).y(), kick.y(), 1e-9);
+  EXPECT_LT((state.velocity[attached] - rigid).y(), 0.5 * kick.y());
 }
