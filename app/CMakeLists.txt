@@ -1,5 +1,6 @@
 # app/: the executables. propice (batch: run, inspect, render) and propice-gui.
-set(PROPICE_APP_SOURCES commands.cpp run_command.cpp progress.cpp signals.cpp bench_command.cpp)
+set(PROPICE_APP_SOURCES commands.cpp run_command.cpp progress.cpp signals.cpp bench_command.cpp
+                         windows_command.cpp)
 if(TARGET propice_render)
   list(APPEND PROPICE_APP_SOURCES exporters.cpp study_command.cpp)
 endif()

@@ -12,6 +12,7 @@
 #include "app/bench_command.hpp"
 #include "app/run_command.hpp"
 #include "app/signals.hpp"
+#include "app/windows_command.hpp"
 #include "core/errors.hpp"
 #include "core/run_summary.hpp"
 #ifdef PROPICE_WITH_RENDER
@@ -144,6 +145,7 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
 #endif
   // `propice bench` (issue 6): app/bench_command.cpp.
   addBenchCommand(cli, registry);
+  addWindowsCommand(cli, registry);
 }
 
 }  // namespace propice::app

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/progress.hpp"
+#include "core/csv_text.hpp"
 #include "core/errors.hpp"
 #include "core/snapshot_builder.hpp"
 #include "core/stability.hpp"
@@ -36,9 +37,7 @@ std::string fmt(double v, int digits = 3) {
 
 std::vector<double> parseNumbers(const std::string& option, const std::string& text) {
   std::vector<double> out;
-  std::istringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  for (const std::string& item : splitFields(text, ',')) {
     try {
       std::size_t used = 0;
       out.push_back(std::stod(item, &used));
@@ -48,13 +47,6 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
     }
   }
   if (out.empty()) throw InputError(option, "give at least one value");
-  return out;
-}
-
-std::ofstream openCsv(const fs::path& path) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path.string(), "cannot write file");
-  out.precision(9);
   return out;
 }
 
@@ -244,7 +236,7 @@ void stabilityDt(const StabilityArgs& a, OffscreenContext& context) {
                                       ? std::vector<double>{base.ice.dx, 0.8 * base.ice.dx}
                                       : parseNumbers("--dx", a.dxList);
   const std::vector<double> factors = parseNumbers("--factors", a.factors);
-  std::ofstream csv = openCsv(fs::path(a.out) / "stability_dt.csv");
+  std::ofstream csv = openCsvFile((fs::path(a.out) / "stability_dt.csv").string());
   csv << "dx_m,particles,dt_factor,dt_s,bound_s,steps_planned,steps_run,blew_up,reason,"
          "energy_growth,max_speed_mps,speed_bound_mps,wall_s\n";
   ChartSpec chart;
@@ -335,7 +327,7 @@ void stabilityContact(const StabilityArgs& a, OffscreenContext& context) {
     std::string d;
     while (std::getline(in, d, ',')) detections.push_back(d);
   }
-  std::ofstream csv = openCsv(fs::path(a.out) / "stability_contact.csv");
+  std::ofstream csv = openCsvFile((fs::path(a.out) / "stability_contact.csv").string());
   csv << "detection,rotation_rate_rps,tip_speed_mps,dt_s,tip_travel_per_step_m,dx_m,steps,"
          "inside_at_end,inside_particle_steps,passed_through,contact_events,wall_s\n";
   ChartSpec chart;
@@ -408,7 +400,7 @@ void stabilityContact(const StabilityArgs& a, OffscreenContext& context) {
 
 void stabilityHorizon(const StabilityArgs& a, OffscreenContext& context) {
   const std::vector<double> ms = parseNumbers("--horizons", a.horizons);
-  std::ofstream csv = openCsv(fs::path(a.out) / "stability_horizon.csv");
+  std::ofstream csv = openCsvFile((fs::path(a.out) / "stability_horizon.csv").string());
   csv << "horizon_factor,dx_m,particles,bonds,steps,dt_s,wall_s,broken_fraction,max_damage,"
          "detached_particles,tile\n";
   std::vector<Image> tiles;

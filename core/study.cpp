@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/csv_text.hpp"
 #include "core/errors.hpp"
 #include "core/integrator.hpp"
 #include "core/load_csv.hpp"
@@ -32,15 +33,6 @@ std::string shortName(const std::string& key) {
     if (full == key) return name;
   }
   return key;
-}
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::string item;
-  std::istringstream in(text);
-  while (std::getline(in, item, sep)) out.push_back(item);
-  if (!text.empty() && text.back() == sep) out.emplace_back();  // getline drops it
-  return out;
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
@@ -91,26 +83,6 @@ double meanStandardError(const VariantResult& r, std::size_t k) {
   return n > 1 && k < r.spreads.size() ? r.spreads[k] / std::sqrt(static_cast<double>(n)) : 0.0;
 }
 
-// Opens a CSV file for writing (creating its directory), 9 significant digits.
-std::ofstream openCsvFile(const std::string& path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent);
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path, "cannot write file");
-  out.precision(9);
-  return out;
-}
-
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
-}
-
 }  // namespace
 
 std::string expandStudyKey(const std::string& name) {
@@ -124,14 +96,14 @@ StudyAxis parseStudyAxis(const std::string& text) {
     throw InputError("--vary " + text, "expected KEY=V1,V2,..., e.g. dx=4e-3,3e-3 or m=2,3,4");
   }
   StudyAxis axis;
-  for (const std::string& k : split(text.substr(0, eq), '+')) {
+  for (const std::string& k : splitFields(text.substr(0, eq), '+')) {
     if (k.empty()) throw InputError("--vary " + text, "empty key in a tied axis (KEY+KEY=V+V,...)");
     axis.keys.push_back(expandStudyKey(k));
     axis.key += (axis.key.empty() ? "" : "+") + axis.keys.back();
   }
-  for (const std::string& v : split(text.substr(eq + 1), ',')) {
+  for (const std::string& v : splitFields(text.substr(eq + 1), ',')) {
     if (v.empty()) throw InputError("--vary " + text, "empty value in the list");
-    if (axis.keys.size() > 1 && split(v, '+').size() != axis.keys.size()) {
+    if (axis.keys.size() > 1 && splitFields(v, '+').size() != axis.keys.size()) {
       throw InputError("--vary " + text, "value '" + v + "' needs " +
                                              std::to_string(axis.keys.size()) +
                                              " parts joined by '+', one per key");
@@ -177,7 +149,7 @@ std::vector<StudyVariant> expandVariants(const std::vector<StudyAxis>& axes) {
       for (const std::string& value : axis.values) {
         StudyVariant w = v;
         if (axis.keys.size() > 1) {
-          const std::vector<std::string> parts = split(value, '+');
+          const std::vector<std::string> parts = splitFields(value, '+');
           for (std::size_t k = 0; k < axis.keys.size(); ++k) {
             w.settings.push_back({axis.keys[k], parts[k]});
           }
