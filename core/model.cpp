@@ -29,7 +29,8 @@ std::string seconds(double s) {
 // rising as s^2 across the outer `a` horizons of the margin (s from 0 to 1, in quarter-horizon
 // steps found by classifying the reach at smaller margins) to c_max = 3 c_p ln(1/R) / (2 a
 // delta), the graded-layer rate that lets a P wave through the layer and back with an
-// amplitude R = 1 %; c_p is the P-wave speed of the bond-based solid (nu = 1/4).
+// amplitude R (ice.auto_absorbing_reflection, 1 %); c_p is the P-wave speed of the bond-based
+// solid (nu = 1/4).
 std::vector<float> absorbingLayer(const Model& model, const Vec3& iceVelocity,
                                   const std::vector<ReachClass>& reach) {
   const IceSpec& ice = model.scene.ice;
@@ -38,7 +39,8 @@ std::vector<float> absorbingLayer(const Model& model, const Vec3& iceVelocity,
   const double horizon = model.material.horizon;
   const double duration = *model.scene.time.duration;
   const double pWaveSpeed = std::sqrt(1.2 * ice.youngsModulus / ice.density);
-  const double maxRate = 3 * pWaveSpeed * std::log(100.0) / (2 * a * horizon);
+  const double maxRate =
+      3 * pWaveSpeed * std::log(1.0 / ice.autoAbsorbingReflection) / (2 * a * horizon);
   const int levels = std::max(1, static_cast<int>(std::ceil(4 * a)));
   std::vector<float> rate(model.reference.size(), 0.0f);
   std::vector<std::uint8_t> placed(model.reference.size(), 0);

@@ -93,6 +93,8 @@ IceSpec readIce(TableReader r) {
                      "the absorbing layer lies inside the margin: give less than "
                      "auto_margin_horizons");
   }
+  ice.autoAbsorbingReflection =
+      r.number("auto_absorbing_reflection", IceSpec{}.autoAbsorbingReflection, 0, 0.999, true);
   ice.size = r.vec3("size", std::nullopt);
   for (int k = 0; k < 3; ++k) {
     if (!(ice.size[k] > 0)) throw InputError(r.where("size"), "every edge must be > 0 [m]");

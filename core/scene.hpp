@@ -41,6 +41,9 @@ struct IceSpec {
   // study in docs/model-no-more.md (session 4): without it the first blade entry cracks the
   // cut band away in every history and the revolution-mean torque is 11-20 % low.
   double autoAbsorbingHorizons = 3;
+  // The layer's design reflection R: its peak rate is set so that a P wave crossing it to the
+  // cut face and back keeps an amplitude R (core/model.cpp). 1 % unless a study says otherwise.
+  double autoAbsorbingReflection = 0.01;
   double dx = 0;                          // lattice spacing [m]
   double horizonFactor = 3.015;           // m = delta / dx [-]
   double density = 900;                   // [kg/m^3]

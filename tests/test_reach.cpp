@@ -183,3 +183,19 @@ TEST(Reach, AbsorbingLayerLeavesDetachedPiecesAlone) {
   EXPECT_NEAR((state.velocity[loose] - rigid).y(), kick.y(), 1e-9);
   EXPECT_LT((state.velocity[attached] - rigid).y(), 0.5 * kick.y());
 }
+
+// ice.auto_absorbing_reflection R sets the layer's peak rate as ln(1/R): 10 % reflection
+// damps half as hard as the default 1 %; R must lie in (0, 1).
+TEST(Reach, AbsorbingLayerRateFollowsItsDesignReflection) {
+  const auto peak = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> overrides = {"ice.extent=auto", "ice.auto_absorbing_horizons=2"};
+    overrides.insert(overrides.end(), extra.begin(), extra.end());
+    const auto model = millingModel(overrides);
+    return *std::max_element(model->absorbRate.begin(), model->absorbRate.end());
+  };
+  const float onePercent = peak({});
+  EXPECT_FLOAT_EQ(peak({"ice.auto_absorbing_reflection=0.01"}), onePercent);
+  EXPECT_NEAR(peak({"ice.auto_absorbing_reflection=0.1"}), 0.5f * onePercent, 1e-4 * onePercent);
+  EXPECT_THROW(peak({"ice.auto_absorbing_reflection=0"}), InputError);
+  EXPECT_THROW(peak({"ice.auto_absorbing_reflection=1"}), InputError);
+}
