@@ -321,12 +321,7 @@ void stabilityContact(const StabilityArgs& a, OffscreenContext& context) {
   const std::vector<double> rates =
       a.rates.empty() ? std::vector<double>{rate0, 4 * rate0, 16 * rate0, 64 * rate0}
                       : parseNumbers("--rates", a.rates);
-  std::vector<std::string> detections;
-  {
-    std::istringstream in(a.detections);
-    std::string d;
-    while (std::getline(in, d, ',')) detections.push_back(d);
-  }
+  const std::vector<std::string> detections = splitFields(a.detections, ',');
   std::ofstream csv = openCsvFile((fs::path(a.out) / "stability_contact.csv").string());
   csv << "detection,rotation_rate_rps,tip_speed_mps,dt_s,tip_travel_per_step_m,dx_m,steps,"
          "inside_at_end,inside_particle_steps,passed_through,contact_events,wall_s\n";

@@ -1,6 +1,5 @@
 #include "app/windows_command.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -11,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/load_table.hpp"
 #include "core/load_windows.hpp"
+#include "core/sample_stats.hpp"
 
 namespace propice::app {
 
@@ -22,15 +22,6 @@ struct WindowsArgs {
   std::vector<std::string> columns = {"Mx_Nm", "Fx_N"};
   std::string csv;
 };
-
-double sampleSd(const std::vector<double>& xs) {
-  if (xs.size() < 2) return 0;
-  double mean = 0;
-  for (double x : xs) mean += x / static_cast<double>(xs.size());
-  double ss = 0;
-  for (double x : xs) ss += (x - mean) * (x - mean);
-  return std::sqrt(ss / static_cast<double>(xs.size() - 1));
-}
 
 void printRow(const char* label, const std::vector<double>& shares, double mean) {
   std::printf("  %-34s", label);
@@ -75,14 +66,14 @@ int runWindows(const WindowsArgs& a) {
     if (tables.size() > 1) {
       std::vector<double> mean(a.windows), sd(a.windows);
       for (std::size_t w = 0; w < a.windows; ++w) {
-        for (double x : perWindow[w]) mean[w] += x / static_cast<double>(tables.size());
-        sd[w] = sampleSd(perWindow[w]);
+        const SampleStats stats = sampleStats(perWindow[w]);
+        mean[w] = stats.mean;
+        sd[w] = stats.spread;
       }
-      double total = 0;
-      for (double m : means) total += m / static_cast<double>(means.size());
+      const SampleStats total = sampleStats(means);
       const std::string label = "mean of " + std::to_string(tables.size()) + " runs";
-      printRow(label.c_str(), mean, total);
-      printRow("sd of one run", sd, sampleSd(means));
+      printRow(label.c_str(), mean, total.mean);
+      printRow("sd of one run", sd, total.spread);
     }
   }
   if (csv.is_open()) {

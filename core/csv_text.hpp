@@ -1,5 +1,6 @@
 // Small text helpers shared by the CSV writers and readers (core/study, core/load_table) and
-// the --vary parser: splitting on a separator, quoting a CSV field, opening a CSV file.
+// the option parsers (--vary, --set keys, comma lists): splitting on a separator, quoting a
+// CSV field, opening a CSV file.
 #pragma once
 #include <fstream>
 #include <string>

@@ -7,21 +7,13 @@
 #include <set>
 #include <sstream>
 
+#include "core/csv_text.hpp"
 #include "core/errors.hpp"
 #include "core/toml_reader.hpp"
 
 namespace propice {
 
 namespace {
-
-// Splits "a.b.0.c" into its parts.
-std::vector<std::string> splitKey(const std::string& key) {
-  std::vector<std::string> parts;
-  std::stringstream s(key);
-  std::string p;
-  while (std::getline(s, p, '.')) parts.push_back(p);
-  return parts;
-}
 
 bool isIndex(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
@@ -42,7 +34,7 @@ void applyOverride(toml::table& root, const std::string& assignment) {
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"v", valueText}};
   }
-  const std::vector<std::string> parts = splitKey(key);
+  const std::vector<std::string> parts = splitFields(key, '.');  // "a.b.0.c"
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* next = t->get(parts[i]);

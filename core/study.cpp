@@ -15,6 +15,7 @@
 #include "core/integrator.hpp"
 #include "core/load_csv.hpp"
 #include "core/run_summary.hpp"
+#include "core/sample_stats.hpp"
 
 namespace propice {
 
@@ -311,16 +312,12 @@ void poolHistories(VariantResult& r) {
   const std::size_t m = r.historyMetrics[0].size();
   r.metrics.assign(m, 0.0);
   r.spreads.assign(m, 0.0);
-  for (const std::vector<double>& h : r.historyMetrics) {
-    for (std::size_t k = 0; k < m; ++k) r.metrics[k] += h[k] / static_cast<double>(n);
-  }
-  if (n < 2) return;
+  std::vector<double> values(n);
   for (std::size_t k = 0; k < m; ++k) {
-    double sq = 0;
-    for (const std::vector<double>& h : r.historyMetrics) {
-      sq += (h[k] - r.metrics[k]) * (h[k] - r.metrics[k]);
-    }
-    r.spreads[k] = std::sqrt(sq / static_cast<double>(n - 1));
+    for (std::size_t h = 0; h < n; ++h) values[h] = r.historyMetrics[h][k];
+    const SampleStats stats = sampleStats(values);
+    r.metrics[k] = stats.mean;
+    r.spreads[k] = stats.spread;
   }
 }
 
