@@ -9,12 +9,13 @@ namespace propice {
 
 namespace {
 
-// The absorbing layer (ice.auto_absorbing_horizons): each layer particle's velocity relative
-// to the rigid motion decays by exp(-rate dt/2) per half step, unconditionally stable however
-// large rate dt is. The momentum it takes is the far field's reaction, booked like the
-// supports'. Pieces detached from the main block are left alone: the layer stands for the
-// ice beyond the cut faces, which a broken-off piece is no longer attached to (damped toward
-// the feed, a piece would be carried back into the blades; docs/model-no-more.md, session 5).
+// The absorbing layers (ice.auto_absorbing_horizons, boundary.absorbing_faces): each layer
+// particle's velocity relative to the rigid motion decays by exp(-rate dt/2) per half step,
+// unconditionally stable however large rate dt is. The momentum it takes is the far field's
+// reaction, booked like the supports'. Pieces detached from the main block are left alone: the
+// layer stands for the ice beyond the cut faces, which a broken-off piece is no longer attached to
+// (damped toward the feed, a piece would be carried back into the blades; docs/model-no-more.md,
+// session 5).
 void absorb(const Model& model, State& state) {
   const Vec3 rigid = rigidVelocity(model.scene);
   const std::size_t n = model.particleCount();

@@ -27,10 +27,8 @@ std::string seconds(double s) {
 }
 // The absorbing layer's damping rate per reference particle (empty without a layer): 0 inside,
 // rising as s^2 across the outer `a` horizons of the margin (s from 0 to 1, in quarter-horizon
-// steps found by classifying the reach at smaller margins) to c_max = 3 c_p ln(1/R) / (2 a
-// delta), the graded-layer rate that lets a P wave through the layer and back with an
-// amplitude R (ice.auto_absorbing_reflection, 1 %); c_p is the P-wave speed of the bond-based
-// solid (nu = 1/4).
+// steps found by classifying the reach at smaller margins) to the graded layer's peak rate
+// for a design reflection R (ice.auto_absorbing_reflection, 1 %; core/boundary.hpp).
 std::vector<float> absorbingLayer(const Model& model, const Vec3& iceVelocity,
                                   const std::vector<ReachClass>& reach) {
   const IceSpec& ice = model.scene.ice;
@@ -38,9 +36,7 @@ std::vector<float> absorbingLayer(const Model& model, const Vec3& iceVelocity,
   if (!(a > 0)) return {};
   const double horizon = model.material.horizon;
   const double duration = *model.scene.time.duration;
-  const double pWaveSpeed = std::sqrt(1.2 * ice.youngsModulus / ice.density);
-  const double maxRate =
-      3 * pWaveSpeed * std::log(1.0 / ice.autoAbsorbingReflection) / (2 * a * horizon);
+  const double maxRate = gradedLayerPeakRate(ice, a * horizon, ice.autoAbsorbingReflection);
   const int levels = std::max(1, static_cast<int>(std::ceil(4 * a)));
   std::vector<float> rate(model.reference.size(), 0.0f);
   std::vector<std::uint8_t> placed(model.reference.size(), 0);
@@ -107,7 +103,11 @@ void keepReachablePart(Model& model) {
     const bool heldFace =
         reach[i] == ReachClass::Held && (ahead.empty() || ahead[i] == ReachClass::Free);
     held.push_back(model.held[i] || heldFace ? 1 : 0);
-    if (!absorb.empty()) rate.push_back(held.back() ? 0.0f : absorb[i]);
+    if (!absorb.empty() || !model.absorbRate.empty()) {
+      const float own = absorb.empty() ? 0.0f : absorb[i];
+      const float face = model.absorbRate.empty() ? 0.0f : model.absorbRate[i];
+      rate.push_back(held.back() ? 0.0f : std::max(own, face));
+    }
   }
   if (kept.empty()) {
     throw InputError(scene.sourcePath + ": ice.extent",
@@ -156,6 +156,9 @@ std::shared_ptr<const Model> buildModel(const Scene& scene) {
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     model->bodies.push_back(makeRigidBody(scene.bodies[b], mat.dx));
   }
+  // On the whole block, before the auto domain cuts it: the faces are the block's.
+  model->absorbRate =
+      absorbingFaceRates(scene.boundary, scene.ice, model->reference, model->held, mat.horizon);
   if (scene.ice.autoExtent) keepReachablePart(*model);
   std::vector<std::uint32_t> order = localityOrder(model->reference, mat.dx);
   applyOrder(model->reference, order);

@@ -49,6 +49,16 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   j["particles"] = model.particleCount();
   j["full_block_particles"] = model.fullBlockParticles;
   j["extent"] = model.scene.ice.autoExtent ? "auto" : "block";
+  // What the lattice covers at t = 0 (with extent = "auto", the part of the block kept).
+  if (!model.reference.empty()) {
+    Vec3 lo = model.reference.front(), hi = lo;
+    for (const Vec3& p : model.reference) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    j["lattice_min_m"] = {lo.x(), lo.y(), lo.z()};
+    j["lattice_max_m"] = {hi.x(), hi.y(), hi.z()};
+  }
   j["bonds"] = model.bonds.size();
   j["precision"] = model.scene.precision == Precision::Float ? "float" : "double";
   j["bonds_per_particle"] =

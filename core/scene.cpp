@@ -134,6 +134,17 @@ BoundarySpec readBoundary(std::optional<TableReader> r) {
   b.heldFace = r->string("held_face", "none", {"none", "+x", "-x", "+y", "-y", "+z", "-z"});
   b.heldDepth = r->number("held_depth", 0, 0, 10);
   b.feedWholeBlock = r->boolean("feed_whole_block", true);
+  b.absorbingFaces = r->stringArray("absorbing_faces", {"+x", "-x", "+y", "-y", "+z", "-z"});
+  for (const std::string& face : b.absorbingFaces) {
+    if (face == b.heldFace) {
+      throw InputError(r->where("absorbing_faces"),
+                       "names the held face " + face + "; a face is held or absorbing, not both");
+    }
+  }
+  b.absorbingHorizons =
+      r->number("absorbing_horizons", BoundarySpec{}.absorbingHorizons, 0, 100, true);
+  b.absorbingReflection =
+      r->number("absorbing_reflection", BoundarySpec{}.absorbingReflection, 0, 0.999, true);
   r->finish();
   return b;
 }

@@ -75,6 +75,14 @@ struct BoundarySpec {
   std::string heldFace = "none";     // "+x","-x","+y","-y","+z","-z" or "none"
   double heldDepth = 0;              // thickness of the held layer [m]; 0 -> one horizon
   bool feedWholeBlock = true;        // the whole block starts at the feed velocity
+  // Faces of the block ("+y", ...) that let stress waves out instead of reflecting them, as
+  // if the block went on beyond them (a floe larger than the block): a graded absorbing layer
+  // of `absorbingHorizons` horizons inside each, designed to reflect `absorbingReflection`
+  // of a P wave (the same layer as the auto domain's, ice.auto_absorbing_horizons). Empty:
+  // every face free or held, reflecting what reaches it.
+  std::vector<std::string> absorbingFaces;
+  double absorbingHorizons = 3;
+  double absorbingReflection = 0.01;
 };
 
 struct BodySpec {

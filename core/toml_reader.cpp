@@ -111,18 +111,7 @@ std::string TableReader::string(const std::string& key, std::optional<std::strin
     if (!n->is_string()) fail(key, "must be a string");
     v = *n->value<std::string>();
   }
-  if (!allowed.empty()) {
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == v;
-    if (!ok) {
-      std::string list;
-      for (const auto& a : allowed) {
-        if (!list.empty()) list.append(", ");
-        list.append("\"").append(a).append("\"");
-      }
-      fail(key, "is \"" + v + "\", allowed: " + list);
-    }
-  }
+  checkAllowed(key, v, allowed);
   return v;
 }
 
@@ -139,6 +128,39 @@ Vec3 TableReader::vec3(const std::string& key, std::optional<Vec3> fallback) {
     auto v = (*a)[static_cast<std::size_t>(i)].value<double>();
     if (!v || !std::isfinite(*v)) fail(key, "must be an array of 3 finite numbers [x, y, z]");
     out[i] = *v;
+  }
+  return out;
+}
+
+void TableReader::checkAllowed(const std::string& key, const std::string& value,
+                               const std::vector<std::string>& allowed) const {
+  if (allowed.empty()) return;
+  bool ok = false;
+  for (const auto& a : allowed) ok = ok || a == value;
+  if (ok) return;
+  std::string list;
+  for (const auto& a : allowed) {
+    if (!list.empty()) list.append(", ");
+    list.append("\"").append(a).append("\"");
+  }
+  fail(key, "is \"" + value + "\", allowed: " + list);
+}
+
+std::vector<std::string> TableReader::stringArray(const std::string& key,
+                                                  const std::vector<std::string>& allowed) {
+  const toml::node* n = node(key);
+  if (!n) return {};
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "must be an array of strings");
+  std::vector<std::string> out;
+  for (const auto& e : *a) {
+    auto v = e.value<std::string>();
+    if (!v) fail(key, "must hold only strings");
+    checkAllowed(key, *v, allowed);
+    for (const auto& earlier : out) {
+      if (earlier == *v) fail(key, "names \"" + *v + "\" twice");
+    }
+    out.push_back(*v);
   }
   return out;
 }

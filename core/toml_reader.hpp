@@ -27,6 +27,9 @@ class TableReader {
   std::string string(const std::string& key, std::optional<std::string> fallback,
                      const std::vector<std::string>& allowed = {});
   Vec3 vec3(const std::string& key, std::optional<Vec3> fallback);
+  // An array of strings, each one of `allowed`, none twice; empty when the key is absent.
+  std::vector<std::string> stringArray(const std::string& key,
+                                       const std::vector<std::string>& allowed);
   std::vector<double> numberArray(const std::string& key, bool required);
   // A sub-table; the returned reader shares this file and extends the key prefix.
   std::optional<TableReader> table(const std::string& key);
@@ -39,6 +42,8 @@ class TableReader {
 
  private:
   const toml::node* node(const std::string& key);
+  void checkAllowed(const std::string& key, const std::string& value,
+                    const std::vector<std::string>& allowed) const;
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
 
   const toml::table& table_;

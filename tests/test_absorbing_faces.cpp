@@ -1,0 +1,118 @@
+// Absorbing faces of the block (boundary.absorbing_faces): a graded layer inside each named
+// face damps velocities toward the rigid motion, so that a stress wave leaves the block there
+// as it would leave into a larger floe, instead of reflecting.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/boundary.hpp"
+#include "core/errors.hpp"
+#include "core/integrator.hpp"
+#include "core/pmb_forces.hpp"
+#include "test_support.hpp"
+
+using namespace propice;
+
+// The layer lies only inside the named faces, rises toward them to the graded layer's peak
+// rate on the outermost particles, and leaves the held face alone.
+TEST(AbsorbingFaces, LayerLiesInsideTheNamedFacesOnly) {
+  const auto model = test::modelFromToml(
+      test::miniMillingScene(""),
+      {"ice.size=[0.06, 0.12, 0.06]", "ice.center=[0.036, 0.0, 0.16]",
+       "boundary.absorbing_faces=[\"+y\", \"+z\"]", "boundary.absorbing_horizons=2"});
+  ASSERT_EQ(model->absorbRate.size(), model->particleCount());
+  const double horizon = model->material.horizon, thickness = 2 * horizon;
+  double yMax = -1e9, zMax = -1e9;
+  for (const Vec3& p : model->reference) {
+    yMax = std::max(yMax, p.y());
+    zMax = std::max(zMax, p.z());
+  }
+  const float peak = static_cast<float>(gradedLayerPeakRate(model->scene.ice, thickness, 0.01));
+  float largest = 0;
+  for (std::size_t i = 0; i < model->particleCount(); ++i) {
+    const Vec3& p = model->reference[i];
+    const float rate = model->absorbRate[i];
+    largest = std::max(largest, rate);
+    const bool inLayer = yMax - p.y() < thickness - 1e-9 || zMax - p.z() < thickness - 1e-9;
+    if (model->held[i] || !inLayer) {
+      EXPECT_EQ(rate, 0.0f) << "particle " << i;
+    } else {
+      EXPECT_GT(rate, 0.0f) << "particle " << i;
+    }
+    // The -y and -z faces are not named: nothing there unless the +y/+z layers reach it.
+  }
+  EXPECT_FLOAT_EQ(largest, peak);
+
+  // Deeper into the +y layer (away from +z and the held face), the rate only rises.
+  std::vector<std::pair<double, float>> row;
+  for (std::size_t i = 0; i < model->particleCount(); ++i) {
+    const Vec3& p = model->reference[i];
+    if (std::abs(p.x() - model->reference[0].x()) < 1e-9 && zMax - p.z() > thickness + 1e-9 &&
+        !model->held[i]) {
+      row.push_back({p.y(), model->absorbRate[i]});
+    }
+  }
+  std::sort(row.begin(), row.end());
+  ASSERT_GT(row.size(), 4u);
+  for (std::size_t k = 1; k < row.size(); ++k) EXPECT_GE(row[k].second, row[k - 1].second);
+  EXPECT_EQ(row.front().second, 0.0f);
+  EXPECT_GT(row.back().second, 0.5f * peak);
+
+  // Without the key, no layer at all.
+  EXPECT_TRUE(test::modelFromToml(test::miniMillingScene(""))->absorbRate.empty());
+}
+
+TEST(AbsorbingFaces, BadFacesAreRefusedByName) {
+  const auto build = [](const std::string& faces) {
+    return test::modelFromToml(test::miniMillingScene(""), {"boundary.absorbing_faces=" + faces});
+  };
+  EXPECT_THROW(build("[\"+w\"]"), InputError);
+  EXPECT_THROW(build("[\"+y\", \"+y\"]"), InputError);
+  EXPECT_THROW(build("[\"+x\"]"), InputError);  // the held face
+  EXPECT_THROW(build("\"+y\""), InputError);    // not an array
+  try {
+    build("[\"+x\"]");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary.absorbing_faces"), std::string::npos);
+  }
+}
+
+namespace {
+// A Gaussian velocity pulse from the middle of an elastic bar: its two halves run to the end
+// faces and, if those reflect, back through the bar. Returns the energy left in the bar after
+// 120 us (the pulse's front has crossed the bar's half-length ~5 times), as a fraction of the
+// energy at t = 0.
+double energyLeftAfterTheEnds(const std::string& faces) {
+  const auto model = test::modelFromToml(R"(
+[ice]
+size = [0.12, 0.006, 0.006]
+dx = 0.001
+youngs_modulus = 5e9
+critical_stretch = 1.0
+short_range = false
+[initial_pulse]
+amplitude = 0.01
+center = 0.0
+width = 0.005
+[time]
+duration = 1.2e-4
+)",
+                                         {"boundary.absorbing_faces=" + faces});
+  State state = makeInitialState(*model);
+  const double initial = energy(*model, state).total();
+  while (static_cast<long>(state.step) < model->time.steps) step(*model, state);
+  return energy(*model, state).total() / initial;
+}
+}  // namespace
+
+// The bar's ends: free, they keep the pulse's energy in the bar; absorbing (the default 3
+// horizons), they let it out. Measured: 7.6 % left at 120 us, 21 % at 80 us: the dispersive
+// tail of the pulse in a 6 mm bar arrives late, and a layer of 10 horizons leaves 2.6 %.
+TEST(AbsorbingFaces, PulseLeavesThroughAbsorbingEnds) {
+  const double free = energyLeftAfterTheEnds("[]");
+  const double absorbing = energyLeftAfterTheEnds("[\"+x\", \"-x\"]");
+  EXPECT_GT(free, 0.99);
+  EXPECT_LT(absorbing, 0.1);
+}
