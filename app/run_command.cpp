@@ -26,6 +26,17 @@ void printCostEstimate(const Model& model, int threads) {
                model.scene.name.c_str(), c.particles, c.bonds, c.dt, model.time.stableBound,
                c.steps, c.bondUpdates, formatDuration(c.expectedWallTime).c_str(), threads,
                threads == 1 ? "" : "s", c.assumedRate);
+  const std::vector<std::string> reflecting = removedReflectingFaces(model);
+  if (!reflecting.empty()) {
+    std::string faces;
+    for (const std::string& f : reflecting) faces += (faces.empty() ? "" : ", ") + f;
+    std::fprintf(stderr,
+                 "  note: extent = \"auto\" cuts away the block's free face%s %s: waves leave "
+                 "there instead of reflecting, as from a larger floe; to compare with the full "
+                 "block, name %s in boundary.absorbing_faces (docs/model-no-more.md)\n",
+                 reflecting.size() == 1 ? "" : "s", faces.c_str(),
+                 reflecting.size() == 1 ? "it" : "them");
+  }
 }
 
 int runModel(const std::shared_ptr<const Model>& model, const RunOptions& options,

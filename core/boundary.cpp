@@ -7,8 +7,6 @@
 
 namespace propice {
 
-namespace {
-// Distance of each particle inside `face` ("+x", ...), measured from the outermost particle.
 std::vector<double> depthInsideFace(const std::string& face, const std::vector<Vec3>& reference) {
   const int axis = face[1] - 'x';
   const bool upper = face[0] == '+';
@@ -21,7 +19,6 @@ std::vector<double> depthInsideFace(const std::string& face, const std::vector<V
   }
   return depth;
 }
-}  // namespace
 
 std::vector<std::uint8_t> heldParticles(const BoundarySpec& boundary,
                                         const std::vector<Vec3>& reference, double horizon) {

@@ -12,6 +12,9 @@ namespace propice {
 std::vector<std::uint8_t> heldParticles(const BoundarySpec& boundary,
                                         const std::vector<Vec3>& reference, double horizon);
 
+// Distance of each particle inside `face` ("+x", ...), measured from the outermost particle.
+std::vector<double> depthInsideFace(const std::string& face, const std::vector<Vec3>& reference);
+
 // The peak damping rate [1/s] of a graded absorbing layer `thickness` [m] deep whose rate
 // rises as s^2 with the depth s (0 to 1) into it: c_max = 3 c_p ln(1/R) / (2 thickness), the
 // rate that lets a P wave through the layer and back with an amplitude R (`reflection`);

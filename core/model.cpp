@@ -94,6 +94,14 @@ void keepReachablePart(Model& model) {
                           scene.ice.autoMarginHorizons * horizon, horizon);
   }
   const std::vector<float> absorb = absorbingLayer(model, iceVelocity, reach);
+  for (const std::string& face : kBlockFaces) {
+    const std::vector<double> depth = depthInsideFace(face, model.reference);
+    bool kept = false;
+    for (std::size_t i = 0; i < reach.size() && !kept; ++i) {
+      kept = depth[i] < 0.5 * model.material.dx && reach[i] != ReachClass::Outside;
+    }
+    if (!kept) model.removedFaces.push_back(face);
+  }
   std::vector<Vec3> kept;
   std::vector<std::uint8_t> held;
   std::vector<float> rate;
@@ -119,6 +127,17 @@ void keepReachablePart(Model& model) {
 }
 
 }  // namespace
+
+std::vector<std::string> removedReflectingFaces(const Model& model) {
+  const BoundarySpec& boundary = model.scene.boundary;
+  std::vector<std::string> out;
+  for (const std::string& face : model.removedFaces) {
+    const bool absorbing = std::find(boundary.absorbingFaces.begin(), boundary.absorbingFaces.end(),
+                                     face) != boundary.absorbingFaces.end();
+    if (face != boundary.heldFace && !absorbing) out.push_back(face);
+  }
+  return out;
+}
 
 double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles) {
   // Each bond contributes to both ends' sums.

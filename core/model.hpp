@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/bonds.hpp"
@@ -23,8 +24,8 @@ struct Model {
   PmbMaterial material;
   std::vector<Vec3> reference;     // particle reference positions [m]
   std::vector<std::uint8_t> held;  // 1: moves with the feed velocity (boundary condition)
-  // Per particle, the rate [1/s] at which the absorbing layer damps its velocity toward the
-  // rigid motion (ice.auto_absorbing_horizons); empty: no layer.
+  // Per particle, the rate [1/s] at which the absorbing layers damp its velocity toward the
+  // rigid motion (ice.auto_absorbing_horizons, boundary.absorbing_faces); empty: no layer.
   std::vector<float> absorbRate;
   // exp(-absorbRate dt / 2), the layer's velocity decay per half step at time.dt: computed
   // once, since most of an auto domain's particles lie in the layer and the step would
@@ -36,9 +37,17 @@ struct Model {
   double particleMass = 0;  // rho V [kg]
   // Particles the whole block would have; more than particleCount() with ice.extent = "auto".
   std::size_t fullBlockParticles = 0;
+  // With ice.extent = "auto": the block's faces ("+y", ...) of which nothing is kept. Where
+  // such a face would reflect waves in the full block (free, not boundary.absorbing_faces),
+  // the auto domain lets them out at its cut faces instead: it then models a larger floe,
+  // not this block (docs/model-no-more.md, session 6).
+  std::vector<std::string> removedFaces;
 
   std::size_t particleCount() const { return reference.size(); }
 };
+
+// The removed faces that reflect in the full block: neither held nor absorbing.
+std::vector<std::string> removedReflectingFaces(const Model& model);
 
 // dt_crit = min_i sqrt(2 rho / sum_j V_j beta_ij c / |xi_ij|)  (Silling & Askari 2005, eq. 35).
 double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles);

@@ -72,6 +72,10 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   std::size_t absorbing = 0;
   for (float r : model.absorbRate) absorbing += r > 0;
   j["absorbing_particles"] = absorbing;
+  if (model.scene.ice.autoExtent) {
+    j["auto_removed_faces"] = model.removedFaces;
+    j["auto_removed_reflecting_faces"] = removedReflectingFaces(model);
+  }
   j["dx_m"] = model.material.dx;
   j["horizon_m"] = model.material.horizon;
   j["micromodulus_N_per_m6"] = model.material.micromodulus;

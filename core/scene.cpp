@@ -131,10 +131,12 @@ BoundarySpec readBoundary(std::optional<TableReader> r) {
   BoundarySpec b;
   if (!r) return b;
   b.feedVelocity = r->vec3("feed_velocity", Vec3::Zero());
-  b.heldFace = r->string("held_face", "none", {"none", "+x", "-x", "+y", "-y", "+z", "-z"});
+  std::vector<std::string> heldFaces = {"none"};
+  heldFaces.insert(heldFaces.end(), kBlockFaces.begin(), kBlockFaces.end());
+  b.heldFace = r->string("held_face", "none", heldFaces);
   b.heldDepth = r->number("held_depth", 0, 0, 10);
   b.feedWholeBlock = r->boolean("feed_whole_block", true);
-  b.absorbingFaces = r->stringArray("absorbing_faces", {"+x", "-x", "+y", "-y", "+z", "-z"});
+  b.absorbingFaces = r->stringArray("absorbing_faces", kBlockFaces);
   for (const std::string& face : b.absorbingFaces) {
     if (face == b.heldFace) {
       throw InputError(r->where("absorbing_faces"),

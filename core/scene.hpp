@@ -70,6 +70,9 @@ struct PulseSpec {
   double width = 0;      // [m]
 };
 
+// The faces of a block, as scene keys name them.
+inline const std::vector<std::string> kBlockFaces = {"+x", "-x", "+y", "-y", "+z", "-z"};
+
 struct BoundarySpec {
   Vec3 feedVelocity = Vec3::Zero();  // velocity imposed on held particles [m/s]
   std::string heldFace = "none";     // "+x","-x","+y","-y","+z","-z" or "none"

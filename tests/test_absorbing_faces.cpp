@@ -116,3 +116,30 @@ TEST(AbsorbingFaces, PulseLeavesThroughAbsorbingEnds) {
   EXPECT_GT(free, 0.99);
   EXPECT_LT(absorbing, 0.1);
 }
+
+// The auto domain names the block faces it cuts away; the free ones among them reflect in
+// the full block but not in the auto domain, unless the block declares them absorbing.
+TEST(AbsorbingFaces, AutoDomainNamesTheFreeFacesItCutsAway) {
+  const std::vector<std::string> large = {"ice.size=[0.1, 0.4, 0.1]",
+                                          "ice.center=[0.056, 0.0, 0.18]", "ice.extent=auto"};
+  const auto cut = test::modelFromToml(test::miniMillingScene(""), large);
+  const auto has = [](const std::vector<std::string>& v, const std::string& f) {
+    return std::find(v.begin(), v.end(), f) != v.end();
+  };
+  for (const char* face : {"+y", "-y", "+z"}) {
+    EXPECT_TRUE(has(cut->removedFaces, face)) << face;
+    EXPECT_TRUE(has(removedReflectingFaces(*cut), face)) << face;
+  }
+  // The blades cut the lower face and enter through the front: both are kept.
+  EXPECT_FALSE(has(cut->removedFaces, "-z"));
+  EXPECT_FALSE(has(cut->removedFaces, "-x"));
+  // The held face (+x) does not reflect a wave as a free face would, whether kept or not.
+  EXPECT_FALSE(has(removedReflectingFaces(*cut), "+x"));
+
+  std::vector<std::string> absorbing = large;
+  absorbing.push_back("boundary.absorbing_faces=[\"+y\", \"-y\", \"+z\"]");
+  const auto open = test::modelFromToml(test::miniMillingScene(""), absorbing);
+  EXPECT_TRUE(removedReflectingFaces(*open).empty());
+  // The whole block has no removed faces.
+  EXPECT_TRUE(test::modelFromToml(test::miniMillingScene(""))->removedFaces.empty());
+}
