@@ -13,7 +13,7 @@ namespace {
 // particle's velocity relative to the rigid motion decays by exp(-rate dt/2) per half step,
 // unconditionally stable however large rate dt is. The momentum it takes is the far field's
 // reaction, booked like the supports'. Pieces detached from the main block are left alone: the
-// layer stands for the ice beyond the cut faces, which a broken-off piece is no longer attached to
+// layer stands for the ice beyond its faces, which a broken-off piece is no longer attached to
 // (damped toward the feed, a piece would be carried back into the blades; docs/model-no-more.md,
 // session 5).
 void absorb(const Model& model, State& state) {
