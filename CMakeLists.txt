@@ -47,6 +47,9 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Google Highway: one source for the vector bond passes, compiled for every instruction set
+# of the architecture and chosen at run time (core/base/simd_target.hpp).
+find_package(hwy REQUIRED)
 
 enable_testing()
 

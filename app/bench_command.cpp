@@ -12,12 +12,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/base/errors.hpp"
+#include "core/base/simd_target.hpp"
 #include "core/model/model.hpp"
 #include "core/physics/integrator.hpp"
 #include "core/physics/pmb_forces.hpp"
@@ -243,16 +245,23 @@ int runBench(const BenchArgs& args) {
   const int repeats = n > 50000 ? 20 : 100;
   const double fast =
       timeKernel([&](State& s) { computeForcesFast(*model, s, model->scene.precision); }, repeats);
-  const double generic = timeKernel(
-      [&](State& s) {
-        computeForcesFast(*model, s, model->scene.precision, RowPassChoice::Generic);
-      },
-      repeats);
+  // The same kernel with the passes of every instruction set this CPU runs, in one run, so
+  // that their ratios are measured on the same state and the same machine load.
+  std::ostringstream byTarget;
+  double generic = fast;
+  for (SimdTarget target : runnableSimdTargets()) {
+    const double t = timeKernel(
+        [&](State& s) { computeForcesFast(*model, s, model->scene.precision, target); }, repeats);
+    if (target == SimdTarget::Scalar) generic = t;
+    byTarget << (byTarget.tellp() > 0 ? ", " : "") << simdTargetName(target) << " " << std::fixed
+             << std::setprecision(3) << 1e3 * t << " ms";
+    summary << " kernel_ms_" << simdTargetName(target) << "=" << 1e3 * t;
+  }
   const bool stencil = usesLatticeStencil(*model);
   const double rows = stencil ? timeKernel(
                                     [&](State& s) {
                                       computeForcesFast(*model, s, model->scene.precision,
-                                                        RowPassChoice::Best, BondLayout::Rows);
+                                                        model->simd, BondLayout::Rows);
                                     },
                                     repeats)
                               : fast;
@@ -274,8 +283,9 @@ int runBench(const BenchArgs& args) {
       "bonds/s), speed-up %.2fx\n",
       1e3 * fast, bonds / fast, 1e3 * reference, bonds / reference, reference / fast);
   std::printf("bond loop: %s, %s; the generic pass %.3f ms per call (%.2fx the time)\n",
-              stencil ? "lattice stencil" : "partner-list rows", rowPassInstructionSet(),
+              stencil ? "lattice stencil" : "partner-list rows", simdTargetName(model->simd),
               1e3 * generic, generic / fast);
+  std::printf("force kernel per call by instruction set: %s\n", byTarget.str().c_str());
   if (stencil) {
     std::printf("partner-list rows on the same state: %.3f ms per call (%.2fx the stencil's)\n",
                 1e3 * rows, rows / fast);

@@ -12,6 +12,7 @@
 
 #include "app/commands.hpp"
 #include "core/base/errors.hpp"
+#include "core/base/simd_target.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"propice: a rigid propeller milling peridynamic ice"};
@@ -23,6 +24,11 @@ int main(int argc, char** argv) {
   cli.add_option("--threads", threads,
                  "OpenMP threads (default: by model size, one per 200 k bonds, up to all cores)")
       ->check(CLI::Range(1, 1024));
+  std::string simd;
+  cli.add_option("--simd", simd,
+                 "instruction set of the bond passes: best, scalar, sse4, avx2, avx512, neon, sve, "
+                 "sve2 (default: the scene's simd key, else best; PROPICE_SIMD does the same)")
+      ->check(CLI::IsMember(propice::simdTargetNames()));
   propice::app::CommandRegistry registry;
   propice::app::registerCommands(cli, registry);
   try {
@@ -35,6 +41,8 @@ int main(int argc, char** argv) {
     // and the simulation worker's thread, which reads the request from here
     setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
   }
+  // The model reads it when it is built, in whichever thread builds it.
+  if (!simd.empty()) setenv(propice::kSimdEnvironmentVariable, simd.c_str(), 1);
   try {
     return registry.runSelected();
   } catch (const propice::InputError& e) {

@@ -19,7 +19,7 @@ function(propice_core_subsystem name)
   endforeach()
 endfunction()
 
-propice_core_subsystem(base Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads)
+propice_core_subsystem(base Eigen3::Eigen OpenMP::OpenMP_CXX Threads::Threads hwy::hwy)
 target_compile_definitions(propice_core_base PUBLIC PROPICE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
 propice_core_subsystem(scene propice_core_base PkgConfig::TOMLPP)
 propice_core_subsystem(ice propice_core_scene)
@@ -37,14 +37,7 @@ set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/run/checkpoint.cpp APPEND PROPER
 add_library(propice_core INTERFACE)
 target_link_libraries(propice_core INTERFACE propice_core_analysis)
 
-# The row and stencil passes (core/physics/pmb_row_pass.hpp, pmb_stencil_pass.hpp): AVX-512
-# versions beside the generic ones on x86-64, chosen at run time.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_definitions(propice_core_physics PRIVATE PROPICE_X86_ROW_PASSES)
-  # GCC 12's avx512fintrin.h trips its own -Wuninitialized in the reduce and cast
-  # intrinsics (GCC bug 105593, fixed in 13); the warning is about the header, not us.
-  set_source_files_properties(
-    physics/pmb_row_pass_avx512.cpp physics/pmb_stencil_pass_avx512.cpp PROPERTIES
-    COMPILE_OPTIONS
-    "-march=x86-64-v4;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
-endif()
+# The vector bond passes (core/physics/pmb_*_vector.cpp) are Highway sources compiled for every
+# target of the architecture in one file each (foreach_target.h), no -march needed. SSSE3 is
+# left out: every x86-64 CPU that has it but not SSE4 is older than 2008.
+target_compile_definitions(propice_core_base PUBLIC HWY_DISABLED_TARGETS=HWY_SSSE3)

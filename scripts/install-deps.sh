@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config clang-format
-  libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+  libeigen3-dev libhwy-dev libxsimd-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libvtk9-dev libpng-dev jq libosmesa6-dev libglfw3-dev libimgui-dev
   xvfb xauth xdotool imagemagick ffmpeg
   lammps lammps-examples openmpi-bin

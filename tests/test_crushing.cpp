@@ -69,9 +69,9 @@ TEST(GranularContact, FrictionOpposesSlipAndIsBoundedByCoulomb) {
 }
 
 // Every kernel path yields as the reference: the partner-list rows and the lattice stencil,
-// each with the generic and the vector pass, in double, over successive deformations (the
-// plastic set carries over). The yield runs in the generic row pass, which every path takes
-// for an ice that crushes; this checks that dispatch as much as the arithmetic.
+// each with the generic pass and the vector pass of every instruction set this CPU runs, in
+// double, over successive deformations (the plastic set carries over). An ice that crushes
+// walks the rows; this checks that dispatch as much as the arithmetic.
 TEST(Crushing, EveryKernelPathYieldsAsTheReference) {
   const auto brittle = test::modelFromToml(test::kBlock);
   // s_y = 1e-3 on this block (E about 3.6e10 Pa from its micromodulus).
@@ -84,7 +84,8 @@ TEST(Crushing, EveryKernelPathYieldsAsTheReference) {
   ASSERT_EQ(start.plasticSet.size(), model->bonds.size());
   test::deform(*model, start, 2e-3, 7);
   for (BondLayout layout : {BondLayout::Rows, BondLayout::Best}) {
-    for (RowPassChoice pass : {RowPassChoice::Generic, RowPassChoice::Best}) {
+    for (SimdTarget pass : runnableSimdTargets()) {
+      SCOPED_TRACE(simdTargetName(pass));
       State reference = start, fast = start;
       for (int round = 0; round < 3; ++round) {
         computeForcesReference(*model, reference);

@@ -62,8 +62,9 @@ void expectStencilHoldsTheBonds(const Model& model) {
 }
 
 // Three evaluations at successively deformed states (bonds break, s0 moves): the stencil
-// loop against the reference kernel and against the rows, with the vector or generic pass.
-void expectStencilKernelMatches(const Model& model, RowPassChoice pass) {
+// loop against the reference kernel and against the rows, with the passes of `pass`.
+void expectStencilKernelMatches(const Model& model, SimdTarget pass) {
+  SCOPED_TRACE(simdTargetName(pass));
   ASSERT_TRUE(usesLatticeStencil(model));
   State stencil = makeInitialState(model);
   deform(model, stencil, 2e-3, 7);
@@ -123,9 +124,11 @@ TEST(LatticeStencil, RefusesParticlesOffTheLatticeAndMissingBonds) {
 }
 
 TEST(LatticeStencil, KernelEqualsReferenceAndRowsToRoundOff) {
-  expectStencilKernelMatches(*test::modelFromToml(kBlock), RowPassChoice::Best);
-  expectStencilKernelMatches(*diskModel(), RowPassChoice::Best);
-  expectStencilKernelMatches(*diskModel(), RowPassChoice::Generic);
+  // Every instruction set this CPU runs, the generic passes (scalar) among them.
+  for (SimdTarget pass : runnableSimdTargets()) {
+    expectStencilKernelMatches(*test::modelFromToml(kBlock), pass);
+    expectStencilKernelMatches(*diskModel(), pass);
+  }
 }
 
 // Bonds broken by another kernel on the same State (the record is State::broken) are seen by
@@ -149,8 +152,8 @@ TEST(LatticeStencil, FloatKernelIsCloseToDoubleRows) {
   State stencil = makeInitialState(*model);
   deform(*model, stencil, 5e-5, 3);
   State rows = stencil;
-  computeForcesFast(*model, stencil, Precision::Float, RowPassChoice::Best, BondLayout::Best);
-  computeForcesFast(*model, rows, Precision::Double, RowPassChoice::Best, BondLayout::Rows);
+  computeForcesFast(*model, stencil, Precision::Float, model->simd, BondLayout::Best);
+  computeForcesFast(*model, rows, Precision::Double, model->simd, BondLayout::Rows);
   double scale = 0, worst = 0;
   for (std::size_t i = 0; i < model->particleCount(); ++i) {
     scale = std::max(scale, rows.force[i].norm());

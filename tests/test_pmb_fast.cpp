@@ -72,45 +72,48 @@ TEST(PmbFast, ScratchIsNotSharedByCopies) {
   EXPECT_NE(a.work.fast.data.get(), b.work.fast.data.get());
 }
 
-// The vector row pass (AVX-512 where the CPU has it) against the generic one, through the
-// whole kernel in the partner-list layout (the stencil's passes: test_lattice_stencil.cpp): in
-// double equal to round-off with the same bonds broken, in float within float round-off. Rows of
-// every length occur (surface particles), so masked tails are used.
-TEST(PmbFast, VectorRowPassEqualsGenericOne) {
-  if (std::string(rowPassInstructionSet()) == "generic") {
-    GTEST_SKIP() << "this CPU runs only the generic row pass";
-  }
+// The vector row pass of every instruction set this CPU runs against the generic one, through
+// the whole kernel in the partner-list layout (the stencil's passes: test_lattice_stencil.cpp):
+// in double equal to round-off with the same bonds broken, in float within float round-off.
+// Rows of every length occur (surface particles), so masked tails are used.
+TEST(PmbFast, VectorRowPassesEqualGenericOne) {
   const auto model = test::modelFromToml(kBlock);
-  State vector = makeInitialState(*model);
-  deform(*model, vector, 2e-3, 7);
-  State generic = vector;
-  for (int round = 0; round < 3; ++round) {
-    computeForcesFast(*model, vector, Precision::Double, RowPassChoice::Best, BondLayout::Rows);
-    computeForcesFast(*model, generic, Precision::Double, RowPassChoice::Generic, BondLayout::Rows);
-    expectSameToRoundOff(*model, vector, generic);
-    if (round == 0) {
-      EXPECT_GT(generic.brokenBonds, 0u);
+  int vectorTargets = 0;
+  for (SimdTarget target : runnableSimdTargets()) {
+    if (target == SimdTarget::Scalar) continue;
+    ++vectorTargets;
+    SCOPED_TRACE(simdTargetName(target));
+    State vector = makeInitialState(*model);
+    deform(*model, vector, 2e-3, 7);
+    State generic = vector;
+    for (int round = 0; round < 3; ++round) {
+      computeForcesFast(*model, vector, Precision::Double, target, BondLayout::Rows);
+      computeForcesFast(*model, generic, Precision::Double, SimdTarget::Scalar, BondLayout::Rows);
+      expectSameToRoundOff(*model, vector, generic);
+      if (round == 0) {
+        EXPECT_GT(generic.brokenBonds, 0u);
+      }
+      deform(*model, vector, 5e-4, 11 + round);
+      generic.position = vector.position;
     }
-    deform(*model, vector, 5e-4, 11 + round);
-    generic.position = vector.position;
-  }
 
-  // Float, below the breaking strain: the two float paths differ by float round-off only.
-  State floatVector = makeInitialState(*model);
-  deform(*model, floatVector, 5e-5, 3);
-  State floatGeneric = floatVector;
-  computeForcesFast(*model, floatVector, Precision::Float, RowPassChoice::Best, BondLayout::Rows);
-  computeForcesFast(*model, floatGeneric, Precision::Float, RowPassChoice::Generic,
-                    BondLayout::Rows);
-  const double scale = maxNorm(floatGeneric.force);
-  double worst = 0;
-  for (std::size_t i = 0; i < model->particleCount(); ++i) {
-    worst = std::max(worst, (floatVector.force[i] - floatGeneric.force[i]).norm());
+    // Float, below the breaking strain: the two float paths differ by float round-off only.
+    State floatVector = makeInitialState(*model);
+    deform(*model, floatVector, 5e-5, 3);
+    State floatGeneric = floatVector;
+    computeForcesFast(*model, floatVector, Precision::Float, target, BondLayout::Rows);
+    computeForcesFast(*model, floatGeneric, Precision::Float, SimdTarget::Scalar, BondLayout::Rows);
+    const double scale = maxNorm(floatGeneric.force);
+    double worst = 0;
+    for (std::size_t i = 0; i < model->particleCount(); ++i) {
+      worst = std::max(worst, (floatVector.force[i] - floatGeneric.force[i]).norm());
+    }
+    EXPECT_LT(worst, 1e-5 * scale);  // measured 1e-7: a few float ulps of the largest force
+    EXPECT_EQ(floatVector.broken, floatGeneric.broken);
+    std::printf("%s row pass vs generic, float: max |dF| / max |F| = %.2e\n",
+                simdTargetName(target), worst / scale);
   }
-  EXPECT_LT(worst, 1e-5 * scale);  // measured 1e-7: a few float ulps of the largest force
-  EXPECT_EQ(floatVector.broken, floatGeneric.broken);
-  std::printf("%s row pass vs generic, float: max |dF| / max |F| = %.2e\n", rowPassInstructionSet(),
-              worst / scale);
+  if (vectorTargets == 0) GTEST_SKIP() << "this build or CPU has no vector target";
 }
 
 // The unbonded short-range pairs come from a Verlet list (core/physics/unbonded_pairs.hpp), rebuilt

@@ -160,6 +160,7 @@ double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::s
 std::shared_ptr<const Model> buildModel(const Scene& scene) {
   auto model = std::make_shared<Model>();
   model->scene = scene;
+  model->simd = resolveSimdTarget(scene.simd, scene.sourcePath + ": simd");
   model->material = makeMaterial(scene.ice);
   const PmbMaterial& mat = model->material;
   model->reference = makeLattice(scene.ice);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/simd_target.hpp"
 #include "core/bodies/rigid_body.hpp"
 #include "core/ice/bonds.hpp"
 #include "core/ice/material.hpp"
@@ -21,6 +22,8 @@ struct TimeStepInfo {
 
 struct Model {
   Scene scene;
+  // The instruction set of the bond passes, resolved from scene.simd on this CPU.
+  SimdTarget simd = SimdTarget::Scalar;
   PmbMaterial material;
   std::vector<Vec3> reference;     // particle reference positions [m]
   std::vector<std::uint8_t> held;  // 1: moves with the feed velocity (boundary condition)

@@ -29,14 +29,14 @@ Vec3 computeForcesReference(const Model& model, State& state);
 // own rows directly and the few rows past its block into a small halo buffer, merged in
 // thread order (deterministic for a fixed thread count). Precision::Float evaluates bonds
 // in float (positions relative to the block centre) and accumulates forces in float.
-// `rowPass` picks the bond loop's inner kernel (core/physics/pmb_row_pass.hpp): the best this CPU
-// runs (AVX-512 where it has it) or the generic one, which tests compare it against.
-// `layout` picks how bonds are walked: the lattice stencil (core/physics/stencil_bond_loop.hpp)
-// wherever the model's bonds are one, else the partner-list rows; or the rows always.
-enum class RowPassChoice { Best, Generic };
+// `simd` picks the instruction set of the bond loop's inner passes (core/base/simd_target.hpp;
+// the model's own, Model::simd, unless a test or benchmark asks for another; Scalar is the
+// generic reference the vector passes are tested against). `layout` picks how bonds are
+// walked: the lattice stencil (core/physics/stencil_bond_loop.hpp) wherever the model's bonds
+// are one, else the partner-list rows; or the rows always.
 enum class BondLayout { Best, Rows };
-Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
-                       RowPassChoice rowPass = RowPassChoice::Best,
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision);
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision, SimdTarget simd,
                        BondLayout layout = BondLayout::Best);
 // The memory the fast kernel's scratch holds, per particle and per stored bond, from the sizes
 // of its own buffers: the partner-list rows (`rows`) or the lattice stencil, in `precision`.

@@ -219,11 +219,11 @@ struct RowSums {
 };
 
 template <class T>
-auto bestRowPass() {
+auto rowPass(SimdTarget simd) {
   if constexpr (std::is_same_v<T, float>) {
-    return bestRowPassFloat();
+    return rowPassFloat(simd);
   } else {
-    return bestRowPassDouble();
+    return rowPassDouble(simd);
   }
 }
 
@@ -232,8 +232,8 @@ auto bestRowPass() {
 template <class T>
 void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>* acc,
               Packed4<T>* halo, std::uint32_t begin, std::uint32_t end, bool shortRange,
-              const std::uint8_t* rowActive, RowPassChoice choice,
-              std::vector<std::uint8_t>& breaking, ThreadLists& lists, RowSums& sums) {
+              const std::uint8_t* rowActive, SimdTarget simd, std::vector<std::uint8_t>& breaking,
+              ThreadLists& lists, RowSums& sums) {
   const BondList& bonds = model.bonds;
   const std::uint32_t* offset = bonds.offset.data();
   const std::uint32_t* partner = bonds.partner.data();
@@ -249,12 +249,9 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
   in.shortRange = shortRange;
   in.yieldStretch = static_cast<T>(mat.yieldStretch);
   double* plasticSet = mat.crushes() ? state.plasticSet.data() : nullptr;
-  const bool vectorFits = choice == RowPassChoice::Best &&
-                          in.classCount <= rowPassAvx512MaxClasses(std::is_same_v<T, float>) &&
-                          model.particleCount() < (std::size_t{1} << 29);
-  const auto pass = vectorFits
-                        ? bestRowPass<T>()
-                        : static_cast<void (*)(const RowInput<T>&, RowOutput<T>&)>(rowPassGeneric);
+  const bool vectorFits =
+      in.classCount <= kClassTableSize && model.particleCount() < kRowPassVectorParticles;
+  const auto pass = rowPass<T>(vectorFits ? simd : SimdTarget::Scalar);
   RowOutput<T> out{};
   out.accumulator = acc;
   out.halo = halo;
@@ -341,8 +338,8 @@ const std::uint8_t* updateActiveRegion(const Model& model, State& state, int thr
 // its rows, runs them, merges the lower threads' halos and writes State::force and s0.
 template <class T>
 void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data& s,
-                const std::uint8_t* rowActive, RowPassChoice choice, ThreadLists& lists,
-                double& elastic, double& repulsion, double& plasticWork) {
+                const std::uint8_t* rowActive, SimdTarget simd, ThreadLists& lists, double& elastic,
+                double& repulsion, double& plasticWork) {
   Buffers<T>& b = buffersOf<T>(s);
   const PmbMaterial& mat = model.material;
   const bool shortRange = model.scene.ice.shortRange;
@@ -363,7 +360,7 @@ void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data
 #pragma omp barrier
   RowSums sums;
   bondRows<T>(model, state, b, b.accumulator.data(), halo.data(), begin, end, shortRange, rowActive,
-              choice, b.breaking[static_cast<std::size_t>(t)], lists, sums);
+              simd, b.breaking[static_cast<std::size_t>(t)], lists, sums);
   elastic += sums.elastic;
   plasticWork += sums.plasticWork;
   repulsion += sums.repulsion;
@@ -393,7 +390,7 @@ void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data
 }
 
 template <class T>
-Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassChoice choice,
+Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarget simd,
          BondLayout layout) {
   const PmbMaterial& mat = model.material;
   const std::size_t n = model.particleCount();
@@ -427,10 +424,9 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
     lists.broken.clear();
     lists.push.clear();
     if (stencil) {
-      stencil->runThread(t, model, state, rowActive, choice == RowPassChoice::Best, lists.broken,
-                         elastic, repulsion);
+      stencil->runThread(t, model, state, rowActive, simd, lists.broken, elastic, repulsion);
     } else {
-      rowsThread<T>(t, model, state, s, rowActive, choice, lists, elastic, repulsion, plasticWork);
+      rowsThread<T>(t, model, state, s, rowActive, simd, lists, elastic, repulsion, plasticWork);
     }
 
     if (unbonded) {
@@ -474,12 +470,16 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, RowPassCh
 
 }  // namespace
 
-Vec3 computeForcesFast(const Model& model, State& state, Precision precision, RowPassChoice rowPass,
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision, SimdTarget simd,
                        BondLayout layout) {
   const int threads = std::max(1, omp_get_max_threads());
   FastKernelScratch::Data& s = prepare(model, state, precision, threads);
-  if (precision == Precision::Float) return run<float>(model, state, s, rowPass, layout);
-  return run<double>(model, state, s, rowPass, layout);
+  if (precision == Precision::Float) return run<float>(model, state, s, simd, layout);
+  return run<double>(model, state, s, simd, layout);
+}
+
+Vec3 computeForcesFast(const Model& model, State& state, Precision precision) {
+  return computeForcesFast(model, state, precision, model.simd, BondLayout::Best);
 }
 
 UnbondedPairs::Record unbondedPairsRecord(const State& state) {

@@ -1,4 +1,4 @@
-// The generic row pass (one bond at a time) and the run-time choice of instruction set.
+// The generic row pass (one bond at a time) and the choice of the pass by instruction set.
 #include "core/physics/pmb_row_pass.hpp"
 
 #include <algorithm>
@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/physics/pmb_bond_scalar.hpp"
+#include "core/physics/pmb_vector_passes.hpp"
 
 namespace propice {
 
@@ -60,21 +61,6 @@ void rowPassScalar(const RowInput<T>& in, RowOutput<T>& out) {
   out.anyBreaking = anyBreaking;
 }
 
-enum class InstructionSet { Generic, Avx512 };
-
-InstructionSet best() {
-  static const InstructionSet set = [] {
-#if defined(PROPICE_X86_ROW_PASSES)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl")) {
-      return InstructionSet::Avx512;
-    }
-#endif
-    return InstructionSet::Generic;
-  }();
-  return set;
-}
 }  // namespace
 
 void rowPassGeneric(const RowInput<double>& in, RowOutput<double>& out) {
@@ -84,26 +70,14 @@ void rowPassGeneric(const RowInput<float>& in, RowOutput<float>& out) {
   rowPassScalar(in, out);
 }
 
-RowPassDouble bestRowPassDouble() {
-#if defined(PROPICE_X86_ROW_PASSES)
-  if (best() == InstructionSet::Avx512) return static_cast<RowPassDouble>(rowPassAvx512);
-#endif
-  return static_cast<RowPassDouble>(rowPassGeneric);
+RowPassDouble rowPassDouble(SimdTarget target) {
+  const RowPassDouble vector = vectorRowPassDouble(target);
+  return vector ? vector : static_cast<RowPassDouble>(rowPassGeneric);
 }
 
-RowPassFloat bestRowPassFloat() {
-#if defined(PROPICE_X86_ROW_PASSES)
-  if (best() == InstructionSet::Avx512) return static_cast<RowPassFloat>(rowPassAvx512);
-#endif
-  return static_cast<RowPassFloat>(rowPassGeneric);
-}
-
-bool cpuHasAvx512() {
-  return best() == InstructionSet::Avx512;
-}
-
-const char* rowPassInstructionSet() {
-  return best() == InstructionSet::Avx512 ? "AVX-512" : "generic";
+RowPassFloat rowPassFloat(SimdTarget target) {
+  const RowPassFloat vector = vectorRowPassFloat(target);
+  return vector ? vector : static_cast<RowPassFloat>(rowPassGeneric);
 }
 
 }  // namespace propice

@@ -1,15 +1,18 @@
 // One row of the fast kernel's bond loop: particle i and its partners j > i. Computes each
 // bond's force, stretch and break test, adds the force on i up and the reactions into the
-// partners' accumulators, and flags the bonds that break (the caller books them). The
-// AVX-512 version (pmb_row_pass_avx512.cpp, built with -march=x86-64-v4) takes 8 doubles
-// (16 floats) of bonds at a time; the generic version (pmb_row_pass.cpp) is the same
-// arithmetic one bond at a time. The best one the CPU runs is picked at run time, so the
-// binary stays portable. Each partner's accumulator receives its bonds in row order in both
-// (the same sums); the row's own force is summed in lane groups in the vector version,
-// which with FMA contraction makes the two differ by round-off, bounded by the fast =
-// reference tests.
+// partners' accumulators, and flags the bonds that break (the caller books them). The vector
+// version (pmb_row_pass_vector.cpp, one Highway source compiled for every instruction set of
+// the architecture) takes a vector's width of bonds at a time; the generic version
+// (pmb_row_pass.cpp) is the same arithmetic one bond at a time, and the reference. The target
+// is picked at run time (core/base/simd_target.hpp), so the binary stays portable. Each
+// partner's accumulator receives its bonds in row order in both (the same sums); the row's
+// own force is summed in lane groups in the vector version, which with FMA contraction makes
+// the two differ by round-off, bounded by the fast = reference tests.
 #pragma once
+#include <cstddef>
 #include <cstdint>
+
+#include "core/base/simd_target.hpp"
 
 namespace propice {
 
@@ -76,22 +79,14 @@ struct RowOutput {
 using RowPassDouble = void (*)(const RowInput<double>&, RowOutput<double>&);
 using RowPassFloat = void (*)(const RowInput<float>&, RowOutput<float>&);
 
-// The fastest row pass this CPU runs, and the name of its instruction set.
-RowPassDouble bestRowPassDouble();
-RowPassFloat bestRowPassFloat();
-const char* rowPassInstructionSet();
-// Whether this CPU runs the AVX-512 passes (F/BW/DQ/VL), checked once.
-bool cpuHasAvx512();
+// The row pass of `target` (a target this CPU runs: core/base/simd_target.hpp), the generic
+// one for SimdTarget::Scalar. The vector passes need classCount <= kClassTableSize and fewer
+// than kRowPassVectorParticles particles (their gathers' 32-bit element offsets in float).
+RowPassDouble rowPassDouble(SimdTarget target);
+RowPassFloat rowPassFloat(SimdTarget target);
+constexpr std::size_t kRowPassVectorParticles = std::size_t{1} << 29;
 
 void rowPassGeneric(const RowInput<double>& in, RowOutput<double>& out);
 void rowPassGeneric(const RowInput<float>& in, RowOutput<float>& out);
-// Defined only in x86-64 builds (PROPICE_X86_ROW_PASSES); call only where the CPU has
-// AVX-512 F/BW/DQ/VL (bestRowPass* checks), with classCount <= rowPassAvx512MaxClasses
-// and fewer than 2^29 particles (its 32-bit element offsets).
-constexpr std::uint32_t rowPassAvx512MaxClasses(bool isFloat) {
-  return isFloat ? 32 : 16;
-}
-void rowPassAvx512(const RowInput<double>& in, RowOutput<double>& out);
-void rowPassAvx512(const RowInput<float>& in, RowOutput<float>& out);
 
 }  // namespace propice

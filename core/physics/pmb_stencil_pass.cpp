@@ -1,4 +1,4 @@
-// The generic stencil pass (one bond at a time) and the run-time choice of instruction set.
+// The generic stencil pass (one bond at a time) and the choice of the pass by instruction set.
 #include "core/physics/pmb_stencil_pass.hpp"
 
 #include <algorithm>
@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/physics/pmb_bond_scalar.hpp"
+#include "core/physics/pmb_vector_passes.hpp"
 
 namespace propice {
 
@@ -69,18 +70,14 @@ void stencilPassGeneric(const StencilInput<float>& in, const StencilRun& run,
   stencilPassScalar(in, run, out);
 }
 
-StencilPassDouble bestStencilPassDouble() {
-#if defined(PROPICE_X86_ROW_PASSES)
-  if (cpuHasAvx512()) return static_cast<StencilPassDouble>(stencilPassAvx512);
-#endif
-  return static_cast<StencilPassDouble>(stencilPassGeneric);
+StencilPassDouble stencilPassDouble(SimdTarget target) {
+  const StencilPassDouble vector = vectorStencilPassDouble(target);
+  return vector ? vector : static_cast<StencilPassDouble>(stencilPassGeneric);
 }
 
-StencilPassFloat bestStencilPassFloat() {
-#if defined(PROPICE_X86_ROW_PASSES)
-  if (cpuHasAvx512()) return static_cast<StencilPassFloat>(stencilPassAvx512);
-#endif
-  return static_cast<StencilPassFloat>(stencilPassGeneric);
+StencilPassFloat stencilPassFloat(SimdTarget target) {
+  const StencilPassFloat vector = vectorStencilPassFloat(target);
+  return vector ? vector : static_cast<StencilPassFloat>(stencilPassGeneric);
 }
 
 }  // namespace propice

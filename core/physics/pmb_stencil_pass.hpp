@@ -4,7 +4,9 @@
 // ends' s0, the bonded short-range force. Everything is in kernel order and structure-of-arrays, so
 // a lane group of the AVX-512 version (8 doubles, 16 floats of consecutive particles in the run)
 // reads its partners with one contiguous load per coordinate and adds the reactions with one
-// contiguous store, where the row pass gathers and scatters. The generic version is the same
+// contiguous store, where the row pass gathers and scatters. The vector version is one Highway
+// source for every target (pmb_stencil_pass_vector.cpp); a target narrower than the layout's
+// lane group takes the group in two or four vectors. The generic version is the same
 // arithmetic one bond at a time. The run's own forces are summed over its tasks in
 // registers and added once; reactions go straight to the partners' accumulators.
 #pragma once
@@ -30,12 +32,12 @@ struct StencilInput {
   bool shortRange;
 };
 
-// A lane group: the 512-bit vector's worth of consecutive run positions (8 in double, 16 in
-// float), in both passes. Broken flags are bits, one mask word per (group, task) of a run,
-// stored group-major: word g * taskCount + t holds bit l for run position g * W + l. So a
-// group reads its flags for all tasks from one short contiguous stretch (a few hundred
-// bytes), where one byte per bond in task order made each group touch one cache line per
-// task.
+// A lane group: 64 bytes' worth of consecutive run positions (8 in double, 16 in float), in
+// every pass whatever its vector width, so that the flags' layout does not depend on the CPU.
+// Broken flags are bits, one mask word per (group, task) of a run, stored group-major: word g *
+// taskCount + t holds bit l for run position g * W + l. So a group reads its flags for all tasks
+// from one short contiguous stretch (a few hundred bytes), where one byte per bond in task order
+// made each group touch one cache line per task.
 template <class T>
 constexpr unsigned kStencilLanes = 64 / sizeof(T);
 template <class T>
@@ -69,18 +71,17 @@ void stencilPassGeneric(const StencilInput<double>& in, const StencilRun& run,
                         StencilOutput<double>& out);
 void stencilPassGeneric(const StencilInput<float>& in, const StencilRun& run,
                         StencilOutput<float>& out);
-// x86-64 builds only; call only where the CPU has AVX-512 F/BW/DQ/VL.
-void stencilPassAvx512(const StencilInput<double>& in, const StencilRun& run,
-                       StencilOutput<double>& out);
-void stencilPassAvx512(const StencilInput<float>& in, const StencilRun& run,
-                       StencilOutput<float>& out);
-
 using StencilPassDouble = void (*)(const StencilInput<double>&, const StencilRun&,
                                    StencilOutput<double>&);
 using StencilPassFloat = void (*)(const StencilInput<float>&, const StencilRun&,
                                   StencilOutput<float>&);
-// The fastest stencil pass this CPU runs (the row pass's instruction-set choice).
-StencilPassDouble bestStencilPassDouble();
-StencilPassFloat bestStencilPassFloat();
+// The stencil pass of `target` (one this CPU runs), the generic one for SimdTarget::Scalar.
+StencilPassDouble stencilPassDouble(SimdTarget target);
+StencilPassFloat stencilPassFloat(SimdTarget target);
+
+// Elements every buffer the vector passes read must have before and after the range they
+// address: a masked-off lane may lie up to a lane group outside it, and targets without masked
+// loads (SSE4, NEON) load it whole (pmb_stencil_pass_vector.cpp).
+constexpr unsigned kStencilGuard = 16;
 
 }  // namespace propice

@@ -21,11 +21,11 @@ std::size_t bondIndex(const BondList& bonds, std::uint32_t a, std::uint32_t b) {
 }
 
 template <class T>
-auto bestPass() {
+auto passOf(SimdTarget simd) {
   if constexpr (std::is_same_v<T, float>) {
-    return bestStencilPassFloat();
+    return stencilPassFloat(simd);
   } else {
-    return bestStencilPassDouble();
+    return stencilPassDouble(simd);
   }
 }
 
@@ -138,7 +138,7 @@ std::pair<std::uint32_t, std::uint32_t> StencilBondLoop<T>::particlesOf(std::uin
 
 template <class T>
 void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
-                                   const std::uint8_t* rowActive, bool vector,
+                                   const std::uint8_t* rowActive, SimdTarget simd,
                                    std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
                                    double& elastic, double& repulsion) {
   const auto t = static_cast<std::size_t>(thread);
@@ -155,10 +155,10 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
     if (rowActive) rowActive_[p] = rowActive[i];
   }
   Accumulators& acc = accumulators_[t];
-  std::fill(acc.fx.begin(), acc.fx.end(), T(0));
-  std::fill(acc.fy.begin(), acc.fy.end(), T(0));
-  std::fill(acc.fz.begin(), acc.fz.end(), T(0));
-  std::fill(acc.sMin.begin(), acc.sMin.end(), infinity);
+  acc.fx.fill(T(0));
+  acc.fy.fill(T(0));
+  acc.fz.fill(T(0));
+  acc.sMin.fill(infinity);
 #pragma omp barrier
   const PmbMaterial& mat = model.material;
   StencilInput<T> in{};
@@ -179,10 +179,7 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   out.sMin = acc.sMin.data();
   out.base = acc.base;
   out.breaks = breaks_[t].data();
-  const auto pass =
-      vector ? bestPass<T>()
-             : static_cast<void (*)(const StencilInput<T>&, const StencilRun&, StencilOutput<T>&)>(
-                   stencilPassGeneric);
+  const auto pass = passOf<T>(simd);
   for (std::uint32_t r = runBegin_[t]; r < runBegin_[t + 1]; ++r) {
     out.broken = flags_.data() + flagBase_[r];
     out.breakCount = 0;

@@ -9,6 +9,7 @@
 // stays the record: bonds that break are written back to it, and the flags are rebuilt from
 // it whenever State::brokenBonds shows that something else changed it.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -38,7 +39,7 @@ class StencilBondLoop {
   // particles, runs its runs, merges the halos and writes State::force and s0. Bonds that
   // break are appended to `broken` as model particle pairs.
   void runThread(int thread, const Model& model, State& state, const std::uint8_t* rowActive,
-                 bool vector, std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
+                 SimdTarget simd, std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
                  double& elastic, double& repulsion);
 
   // Serial, after the bookkeeping of State::brokenCount and brokenBonds: marks this step's
@@ -49,9 +50,21 @@ class StencilBondLoop {
   const LatticeStencil& stencil() const { return stencil_; }
 
  private:
+  // A buffer with kStencilGuard spare elements before and after its range, which the vector
+  // passes may address with masked-off lanes (pmb_stencil_pass.hpp).
+  struct Guarded {
+    std::vector<T> storage;
+    void assign(std::size_t n, T value) { storage.assign(n + 2 * kStencilGuard, value); }
+    void fill(T value) { std::fill(storage.begin(), storage.end(), value); }
+    std::size_t size() const { return storage.size() - 2 * kStencilGuard; }
+    T* data() { return storage.data() + kStencilGuard; }
+    const T* data() const { return storage.data() + kStencilGuard; }
+    T& operator[](std::size_t i) { return storage[i + kStencilGuard]; }
+    const T& operator[](std::size_t i) const { return storage[i + kStencilGuard]; }
+  };
   struct Accumulators {  // one thread's: kernel indices [base, end)
     std::uint32_t base = 0;
-    std::vector<T> fx, fy, fz, sMin;
+    Guarded fx, fy, fz, sMin;
   };
   LatticeStencil stencil_;
   Vec3 origin_ = Vec3::Zero();
@@ -59,7 +72,7 @@ class StencilBondLoop {
   std::vector<std::uint32_t> runBegin_;    // threads + 1 run boundaries, balanced by bonds
   std::vector<std::uint32_t> indexBegin_;  // the same as kernel indices
   std::vector<Accumulators> accumulators_;
-  std::vector<T> x_, y_, z_, s0_;
+  Guarded x_, y_, z_, s0_;
   std::vector<std::uint8_t> rowActive_;  // kernel order, when the active region is on
   // Broken bits (pmb_stencil_pass.hpp's layout); run r's words start at flagBase_[r].
   std::vector<StencilMask<T>> flags_;

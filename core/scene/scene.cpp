@@ -9,6 +9,7 @@
 
 #include "core/base/csv_text.hpp"
 #include "core/base/errors.hpp"
+#include "core/base/simd_target.hpp"
 #include "core/scene/toml_reader.hpp"
 
 namespace propice {
@@ -258,6 +259,7 @@ Scene parseScene(const std::string& tomlText, const std::string& sourceName,
   scene.description = r.string("description", "");
   const std::string precision = r.string("precision", "double", {"double", "float"});
   scene.precision = precision == "float" ? Precision::Float : Precision::Double;
+  scene.simd = r.string("simd", "best", simdTargetNames());
 
   auto ice = r.table("ice");
   if (!ice) throw InputError(sourceName, "missing table [ice]");
@@ -284,13 +286,13 @@ Scene parseScene(const std::string& tomlText, const std::string& sourceName,
   // The top level is checked by hand because [[body]] is read as an array above.
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    static const std::set<std::string> allowed = {"name", "description", "precision",
-                                                  "ice",  "boundary",    "body",
-                                                  "time", "output",      "initial_pulse"};
+    static const std::set<std::string> allowed = {"name",   "description",  "precision", "simd",
+                                                  "ice",    "boundary",     "body",      "time",
+                                                  "output", "initial_pulse"};
     if (!allowed.count(key)) {
       throw InputError(r.where(key),
                        "unknown key; allowed at the top level: name, description, "
-                       "precision, [ice], [boundary], [initial_pulse], [[body]], [time], "
+                       "precision, simd, [ice], [boundary], [initial_pulse], [[body]], [time], "
                        "[output]");
     }
   }

@@ -154,6 +154,9 @@ struct Scene {
   TimeSpec time;
   OutputSpec output;
   Precision precision = Precision::Double;
+  // The bond passes' instruction set: "best" or a name of core/base/simd_target.hpp, resolved
+  // when the model is built (Model::simd).
+  std::string simd = "best";
   std::string tomlText;  // the scene as run (after overrides), for summary.json
 };
 

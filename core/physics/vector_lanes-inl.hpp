@@ -1,0 +1,99 @@
+// Lane helpers shared by the Highway bond passes (pmb_row_pass_vector.cpp,
+// pmb_stencil_pass_vector.cpp), compiled once per target with them. Highway's per-target
+// include guard instead of #pragma once: foreach_target.h includes each pass once per
+// target, and this header must come with it every time.
+#if defined(PROPICE_PHYSICS_VECTOR_LANES_INL_HPP_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PROPICE_PHYSICS_VECTOR_LANES_INL_HPP_
+#undef PROPICE_PHYSICS_VECTOR_LANES_INL_HPP_
+#else
+#define PROPICE_PHYSICS_VECTOR_LANES_INL_HPP_
+#endif
+
+#include <hwy/highway.h>
+
+#include <cstdint>
+#include <cstring>
+
+HWY_BEFORE_NAMESPACE();
+namespace propice {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Bits 0 .. n-1 set (n <= 64).
+HWY_INLINE std::uint64_t lowBits(unsigned n) {
+  return n >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << n) - 1;
+}
+
+// The mask whose lane l is bit l of `bits` (lanes of d <= 64).
+template <class D>
+HWY_INLINE hn::Mask<D> maskFromBits(D d, std::uint64_t bits) {
+  std::uint8_t bytes[8];
+  std::memcpy(bytes, &bits, sizeof bytes);  // little-endian: lane l is bit l % 8 of byte l / 8
+  return hn::LoadMaskBits(d, bytes);
+}
+
+// Bit l set where lane l of m is.
+template <class D>
+HWY_INLINE std::uint64_t bitsFromMask(D d, hn::Mask<D> m) {
+  std::uint8_t bytes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  hn::StoreMaskBits(d, m, bytes);
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, bytes, sizeof bits);
+  return bits;
+}
+
+// Bit l set where p[l] == 0, for l < n (reads only those n bytes).
+HWY_INLINE std::uint64_t zeroByteBits(const std::uint8_t* p, unsigned n) {
+  std::uint64_t bits = 0;
+  for (unsigned l = 0; l < n; ++l) bits |= std::uint64_t{p[l] == 0} << l;
+  return bits;
+}
+
+// 1 / sqrt(a) in the precision of T. Float: the CPU's estimate (8 to 14 bits) and two
+// Newton steps, each three FMAs; double: a square root and a division, except where the
+// estimate is 14 bits (AVX-512), where two Newton steps reach double's 53.
+template <class D>
+HWY_INLINE hn::Vec<D> inverseSqrt(D d, hn::Vec<D> a) {
+  using T = hn::TFromD<D>;
+  if constexpr (sizeof(T) == 4) {
+    auto y = hn::ApproximateReciprocalSqrt(a);
+    for (int step = 0; step < 2; ++step) {
+      const auto e = hn::NegMulAdd(a, hn::Mul(y, y), hn::Set(d, T(1)));
+      y = hn::MulAdd(hn::Mul(y, hn::Set(d, T(0.5))), e, y);
+    }
+    return y;
+  } else {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    if constexpr (hn::MaxLanes(d) == 8) {
+      // Highway 1.0 has no double estimate; AVX-512's is 14 bits and single-cycle.
+      auto y = hn::Vec<D>{_mm512_rsqrt14_pd(a.raw)};
+      for (int step = 0; step < 2; ++step) {
+        const auto e = hn::NegMulAdd(a, hn::Mul(y, y), hn::Set(d, T(1)));
+        y = hn::MulAdd(hn::Mul(y, hn::Set(d, T(0.5))), e, y);
+      }
+      return y;
+    }
+#endif
+    return hn::Div(hn::Set(d, T(1)), hn::Sqrt(a));
+  }
+}
+
+template <class D>
+HWY_INLINE hn::TFromD<D> sumOfLanes(D d, hn::Vec<D> v) {
+  return hn::GetLane(hn::SumOfLanes(d, v));
+}
+template <class D>
+HWY_INLINE hn::TFromD<D> minOfLanes(D d, hn::Vec<D> v) {
+  return hn::GetLane(hn::MinOfLanes(d, v));
+}
+// a + b where m, else a.
+template <class V, class M>
+HWY_INLINE V addWhere(M m, V a, V b) {
+  return hn::Add(a, hn::IfThenElseZero(m, b));
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace propice
+HWY_AFTER_NAMESPACE();
+
+#endif
