@@ -405,9 +405,7 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarge
   const std::vector<UnbondedPairs::Pair>* unbonded =
       shortRange && !damaged.empty() ? &s.unbonded.update(model, state.position, damaged) : nullptr;
   const std::uint8_t* rowActive = updateActiveRegion(model, state, s.threads);
-  // The stencil passes have no yield in compression: an ice that crushes walks the rows.
-  StencilBondLoop<T>* stencil =
-      layout == BondLayout::Best && !model.material.crushes() ? stencilOf<T>(s).get() : nullptr;
+  StencilBondLoop<T>* stencil = layout == BondLayout::Best ? stencilOf<T>(s).get() : nullptr;
   if (stencil) {
     stencil->beforeEvaluation(model, state, rowActive != nullptr);
   } else {
@@ -424,7 +422,8 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarge
     lists.broken.clear();
     lists.push.clear();
     if (stencil) {
-      stencil->runThread(t, model, state, rowActive, simd, lists.broken, elastic, repulsion);
+      stencil->runThread(t, model, state, rowActive, simd, lists.broken, elastic, repulsion,
+                         plasticWork);
     } else {
       rowsThread<T>(t, model, state, s, rowActive, simd, lists, elastic, repulsion, plasticWork);
     }
@@ -495,7 +494,7 @@ void restoreUnbondedPairs(const Model& model, State& state, UnbondedPairs::Recor
 
 namespace {
 template <class T>
-KernelFootprint footprintIn(bool rows) {
+KernelFootprint footprintIn(bool rows, bool crushes) {
   KernelFootprint k;
   // The unbonded-pair list: float positions of its last build, the listed flags, and the
   // double copy and cell list (an index a particle) its rebuild makes.
@@ -509,20 +508,19 @@ KernelFootprint footprintIn(bool rows) {
     // the kernel order, and a broken bit a bond in words of StencilMask<T>.
     k.bytesPerParticle += 8 * sizeof(T) + sizeof(std::uint32_t);
     k.bytesPerBond += 1.0 / 8.0;
+    // An ice that crushes: the plastic sets in stencil order and each one's bond index.
+    if (crushes) k.bytesPerBond += sizeof(T) + sizeof(std::uint32_t);
   }
   return k;
 }
 }  // namespace
 
-KernelFootprint fastKernelFootprint(Precision precision, bool rows) {
-  return precision == Precision::Float ? footprintIn<float>(rows) : footprintIn<double>(rows);
+KernelFootprint fastKernelFootprint(Precision precision, bool rows, bool crushes) {
+  return precision == Precision::Float ? footprintIn<float>(rows, crushes)
+                                       : footprintIn<double>(rows, crushes);
 }
 
 bool usesLatticeStencil(const Model& model, std::string* whyNot) {
-  if (model.material.crushes()) {
-    if (whyNot) *whyNot = "an ice that crushes walks the rows (the stencil passes do not yield)";
-    return false;
-  }
   return buildLatticeStencil(model.reference, model.bonds, model.material.dx,
                              model.material.horizon, whyNot)
       .has_value();

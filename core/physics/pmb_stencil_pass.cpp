@@ -17,7 +17,7 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
   const T infinity = std::numeric_limits<T>::infinity();
   constexpr unsigned W = kStencilLanes<T>;
   using Mask = StencilMask<T>;
-  T elastic = 0, repulsion = 0;
+  T elastic = 0, repulsion = 0, plasticWork = 0;
   for (std::uint32_t k = 0; k < run.length; ++k) {
     const std::uint32_t i = run.start + k;
     if (in.rowActive && !in.rowActive[i]) continue;
@@ -29,9 +29,20 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
       const std::uint32_t word = (k / W) * run.taskCount + (t - run.firstTask);
       const Mask bit = static_cast<Mask>(1u << (k % W));
       const T dx = in.x[j] - in.x[i], dy = in.y[j] - in.y[i], dz = in.z[j] - in.z[i];
+      const ClassConstants<T>& bondClass = in.classes[task.lengthClass];
+      const bool intact = !(out.broken[word] & bit);
+      const T s0Smaller = std::min(in.s0[i], in.s0[j]);
+      T* const set = in.plasticSet ? in.plasticSet + word * W + k % W : nullptr;
       const ScalarBond<T> bond =
-          scalarBond(dx, dy, dz, in.classes[task.lengthClass], !(out.broken[word] & bit),
-                     std::min(in.s0[i], in.s0[j]), in.shortRange, in.srStiffness, in.nearZero);
+          set ? scalarBond(dx, dy, dz, bondClass, intact, s0Smaller, in.shortRange, in.srStiffness,
+                           in.nearZero, *set, in.yieldStretch)
+              : scalarBond(dx, dy, dz, bondClass, intact, s0Smaller, in.shortRange, in.srStiffness,
+                           in.nearZero);
+      if (set && bond.yielded > 0) {
+        *set = bond.set;
+        plasticWork += 2 * bondClass.energy * in.yieldStretch * bond.yielded;
+        out.yields[out.yieldCount++] = {word, bit};
+      }
       if (bond.breaks) {
         out.broken[word] = static_cast<Mask>(out.broken[word] | bit);
         out.breaks[out.breakCount++] = {word, bit};
@@ -57,6 +68,7 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
   }
   out.elastic += elastic;
   out.repulsion += repulsion;
+  out.plasticWork += plasticWork;
 }
 
 }  // namespace

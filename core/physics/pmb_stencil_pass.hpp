@@ -1,14 +1,15 @@
 // One run of the stencil bond loop (core/ice/lattice_stencil.hpp): the bonds from a run of
 // particles to its neighbour runs, with the physics of the row pass
 // (core/physics/pmb_row_pass.hpp): force, stretch, the history-dependent break test against the two
-// ends' s0, the bonded short-range force. Everything is in kernel order and structure-of-arrays, so
-// a lane group of the AVX-512 version (8 doubles, 16 floats of consecutive particles in the run)
-// reads its partners with one contiguous load per coordinate and adds the reactions with one
-// contiguous store, where the row pass gathers and scatters. The vector version is one Highway
-// source for every target (pmb_stencil_pass_vector.cpp); a target narrower than the layout's
-// lane group takes the group in two or four vectors. The generic version is the same
-// arithmetic one bond at a time. The run's own forces are summed over its tasks in
-// registers and added once; reactions go straight to the partners' accumulators.
+// ends' s0, the bonded short-range force, and for an ice that crushes the yield in compression.
+// Everything is in kernel order and structure-of-arrays, so a lane group of the AVX-512 version (8
+// doubles, 16 floats of consecutive particles in the run) reads its partners with one contiguous
+// load per coordinate and adds the reactions with one contiguous store, where the row pass gathers
+// and scatters. The vector version is one Highway source for every target
+// (pmb_stencil_pass_vector.cpp); a target narrower than the layout's lane group takes the group in
+// two or four vectors. The generic version is the same arithmetic one bond at a time. The run's own
+// forces are summed over its tasks in registers and added once; reactions go straight to the
+// partners' accumulators.
 #pragma once
 #include <cstdint>
 #include <type_traits>
@@ -29,6 +30,11 @@ struct StencilInput {
   const ClassConstants<T>* classes;  // per bond-length class, as the row pass
   T srStiffness;                     // 15 c V^2 / delta [N/m^2]
   T nearZero;                        // |r - r0| below this counts as 0 (LAMMPS NEAR_ZERO)
+  // An ice that crushes: the plastic sets of the run's bonds, one a lane of each mask word
+  // (word w's at w * kStencilLanes<T>), updated in place, and the yield stretch s_y.
+  // nullptr: elastic-brittle bonds.
+  T* plasticSet;
+  T yieldStretch;
   bool shortRange;
 };
 
@@ -43,7 +49,7 @@ constexpr unsigned kStencilLanes = 64 / sizeof(T);
 template <class T>
 using StencilMask = std::conditional_t<sizeof(T) == 8, std::uint8_t, std::uint16_t>;
 
-// Bonds that broke in this evaluation: lanes of mask word `word` of the run.
+// Bonds that broke (or yielded) in this evaluation: lanes of mask word `word` of the run.
 struct StencilBreak {
   std::uint32_t word;
   std::uint32_t lanes;
@@ -51,8 +57,8 @@ struct StencilBreak {
 
 // Accumulators are one thread's, covering kernel indices [base, base + size): fx, fy, fz and
 // the minimum stretch of intact bonds. `broken` is the run's first mask word; the pass sets
-// the bits of bonds that break and appends them to `breaks` (room for one entry per bond of
-// the run).
+// the bits of bonds that break and appends them to `breaks`, and the bonds whose plastic set
+// moved to `yields` (each with room for one entry per bond of the run).
 template <class T>
 struct StencilOutput {
   T* fx;
@@ -63,8 +69,11 @@ struct StencilOutput {
   StencilMask<T>* broken;
   StencilBreak* breaks;
   std::uint32_t breakCount;  // entries appended to `breaks`
+  StencilBreak* yields;
+  std::uint32_t yieldCount;  // entries appended to `yields`
   T elastic;                 // sum of 0.5 c |xi| beta V^2 s^2 [J], added to
   T repulsion;               // bonded short-range energy [J], added to
+  T plasticWork;             // of the bonds that yielded in compression [J], added to
 };
 
 void stencilPassGeneric(const StencilInput<double>& in, const StencilRun& run,

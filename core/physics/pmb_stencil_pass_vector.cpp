@@ -3,13 +3,14 @@
 // the run, kStencilLanes) is taken in vectors of the target's width, N lanes at a time, and
 // each walks the run's tasks. A task's partners are the same lanes shifted by its delta, so
 // positions, s0 and the partners' accumulators move with contiguous loads and masked stores.
-// The arithmetic is the generic pass's (pmb_stencil_pass.cpp), with 1/r from
-// vector_lanes-inl.hpp; the two agree to round-off (tests/test_vector_passes.cpp).
+// The arithmetic is the generic pass's (pmb_stencil_pass.cpp), the yield in compression of an
+// ice that crushes included, with 1/r from vector_lanes-inl.hpp; the two agree to round-off
+// (tests/test_vector_passes.cpp).
 //
 // Masked-off lanes may address up to one lane group before or after a buffer: targets
-// without masked loads (SSE4, NEON) read them whole, so every buffer the pass reads has
-// kStencilGuard elements on each side (stencil_bond_loop.cpp). Masked stores write lane by
-// lane there, never a neighbour's element.
+// without masked loads (SSE4, NEON) read them whole (vector_lanes-inl.hpp maskedLoad), so
+// every buffer the pass reads has kStencilGuard elements on each side (stencil_bond_loop.cpp).
+// Masked stores write lane by lane there, never a neighbour's element.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/physics/pmb_stencil_pass_vector.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -35,7 +36,12 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
   const V nearZero = hn::Set(d, in.nearZero);
   const V srStiffness = hn::Set(d, in.srStiffness);
   const V halfSrStiffness = hn::Set(d, T(0.5) * in.srStiffness);
-  V elastic = zero, repulsion = zero;
+  V elastic = zero, repulsion = zero, plasticWork = zero;
+  T* const sets = in.plasticSet;
+  const V yieldStretch = hn::Set(d, sets ? in.yieldStretch : T(0));
+  const V minusYield = hn::Neg(yieldStretch);
+  StencilBreak* const yieldList = out.yields;
+  std::uint32_t yieldCount = out.yieldCount;
   const StencilTask* tasks = in.tasks + run.firstTask;
   // Local copies: the stores below may alias anything as far as the compiler knows, and
   // would make it reload every pointer from `in` and `out` after each one.
@@ -63,8 +69,8 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
       if (in.rowActive) mineBits &= ~zeroByteBits(in.rowActive + i0, valid);
       if (!mineBits) continue;
       const auto mine = maskFromBits(d, mineBits);
-      const V xi = hn::MaskedLoad(mine, d, px + i0), yi = hn::MaskedLoad(mine, d, py + i0);
-      const V zi = hn::MaskedLoad(mine, d, pz + i0), s0i = hn::MaskedLoad(mine, d, ps0 + i0);
+      const V xi = maskedLoad(mine, d, px + i0), yi = maskedLoad(mine, d, py + i0);
+      const V zi = maskedLoad(mine, d, pz + i0), s0i = maskedLoad(mine, d, ps0 + i0);
       V fx = zero, fy = zero, fz = zero, sMin = infinity;
       for (unsigned t = 0; t < run.taskCount; ++t) {
         const StencilTask& task = tasks[t];
@@ -77,8 +83,8 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         const std::uint64_t brokenBits = (groupFlags[t] >> c) & lowBits(N);
         const auto intact = maskFromBits(d, laneBits & ~brokenBits);
         const std::uint32_t j0 = i0 + static_cast<std::uint32_t>(task.delta);
-        const V xj = hn::MaskedLoad(m, d, px + j0), yj = hn::MaskedLoad(m, d, py + j0);
-        const V zj = hn::MaskedLoad(m, d, pz + j0), s0j = hn::MaskedLoad(m, d, ps0 + j0);
+        const V xj = maskedLoad(m, d, px + j0), yj = maskedLoad(m, d, py + j0);
+        const V zj = maskedLoad(m, d, pz + j0), s0j = maskedLoad(m, d, ps0 + j0);
         const ClassConstants<T>& bondClass = classes[task.lengthClass];
         const V dx = hn::Sub(xj, xi), dy = hn::Sub(yj, yi), dz = hn::Sub(zj, zi);
         const V r2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
@@ -88,9 +94,29 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         const V r = hn::IfThenElseZero(apart, hn::Mul(r2, rInverse));
         V dr = hn::Sub(r, hn::Set(d, bondClass.r0));
         dr = hn::IfThenElseZero(hn::And(m, hn::Le(nearZero, hn::Abs(dr))), dr);
-        const V s = hn::Mul(dr, hn::Set(d, bondClass.inverse));
+        V s = hn::Mul(dr, hn::Set(d, bondClass.inverse));
+        const V energy = hn::Set(d, bondClass.energy);
+        if (sets) {
+          // The generic pass's yield in compression (pmb_bond_scalar.hpp), on lane groups.
+          const std::uint32_t word = static_cast<std::uint32_t>(&groupFlags[t] - brokenFlags);
+          T* const setLanes = sets + word * W + c;
+          const V set = hn::LoadU(d, setLanes);
+          s = hn::Sub(s, set);
+          const auto yields = hn::And(intact, hn::Lt(s, minusYield));
+          if (!hn::AllFalse(d, yields)) {
+            const V newSet = hn::Add(hn::Add(s, set), yieldStretch);
+            const V yielded = hn::Sub(set, newSet);
+            plasticWork =
+                addWhere(yields, plasticWork,
+                         hn::Mul(hn::Add(energy, energy), hn::Mul(yieldStretch, yielded)));
+            hn::BlendedStore(newSet, yields, d, setLanes);
+            s = hn::IfThenElse(yields, minusYield, s);
+            yieldList[yieldCount++] = {word,
+                                       static_cast<std::uint32_t>(bitsFromMask(d, yields) << c)};
+          }
+        }
         V scale = hn::IfThenElseZero(intact, hn::Mul(hn::Set(d, bondClass.cbv2), s));
-        elastic = addWhere(intact, elastic, hn::Mul(hn::Set(d, bondClass.energy), hn::Mul(s, s)));
+        elastic = addWhere(intact, elastic, hn::Mul(energy, hn::Mul(s, s)));
         const V sBond = hn::IfThenElse(intact, s, infinity);
         sMin = hn::Min(sMin, sBond);
         // LAMMPS: the bond breaks after this step's force, against the smaller of the two
@@ -112,10 +138,10 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         fy = hn::Add(fy, gy);
         fz = hn::Add(fz, gz);
         const std::uint32_t jj = j0 - base;
-        hn::BlendedStore(hn::Sub(hn::MaskedLoad(m, d, fxOut + jj), gx), m, d, fxOut + jj);
-        hn::BlendedStore(hn::Sub(hn::MaskedLoad(m, d, fyOut + jj), gy), m, d, fyOut + jj);
-        hn::BlendedStore(hn::Sub(hn::MaskedLoad(m, d, fzOut + jj), gz), m, d, fzOut + jj);
-        hn::BlendedStore(hn::Min(hn::MaskedLoad(m, d, sMinOut + jj), sBond), m, d, sMinOut + jj);
+        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fxOut + jj), gx), m, d, fxOut + jj);
+        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fyOut + jj), gy), m, d, fyOut + jj);
+        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fzOut + jj), gz), m, d, fzOut + jj);
+        hn::BlendedStore(hn::Min(maskedLoad(m, d, sMinOut + jj), sBond), m, d, sMinOut + jj);
         if (!hn::AllFalse(d, breaks)) {
           const auto lanes = static_cast<Word>(bitsFromMask(d, breaks) << c);
           groupFlags[t] = static_cast<Word>(groupFlags[t] | lanes);
@@ -124,15 +150,17 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         }
       }
       const std::uint32_t ii = i0 - base;
-      hn::BlendedStore(hn::Add(hn::MaskedLoad(mine, d, fxOut + ii), fx), mine, d, fxOut + ii);
-      hn::BlendedStore(hn::Add(hn::MaskedLoad(mine, d, fyOut + ii), fy), mine, d, fyOut + ii);
-      hn::BlendedStore(hn::Add(hn::MaskedLoad(mine, d, fzOut + ii), fz), mine, d, fzOut + ii);
-      hn::BlendedStore(hn::Min(hn::MaskedLoad(mine, d, sMinOut + ii), sMin), mine, d, sMinOut + ii);
+      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fxOut + ii), fx), mine, d, fxOut + ii);
+      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fyOut + ii), fy), mine, d, fyOut + ii);
+      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fzOut + ii), fz), mine, d, fzOut + ii);
+      hn::BlendedStore(hn::Min(maskedLoad(mine, d, sMinOut + ii), sMin), mine, d, sMinOut + ii);
     }
   }
   out.elastic += sumOfLanes(d, elastic);
   out.repulsion += sumOfLanes(d, repulsion);
+  out.plasticWork += sumOfLanes(d, plasticWork);
   out.breakCount = breakCount;
+  out.yieldCount = yieldCount;
 }
 
 void stencilPassOnDoubles(const StencilInput<double>& in, const StencilRun& run,

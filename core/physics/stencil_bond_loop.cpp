@@ -98,6 +98,24 @@ std::unique_ptr<StencilBondLoop<T>> StencilBondLoop<T>::create(
   s.flagBase_.back() = static_cast<std::uint32_t>(words);
   s.flags_.assign(words, 0);
   s.breaks_.assign(static_cast<std::size_t>(threads), std::vector<StencilBreak>(longest));
+  if (model.material.crushes()) {
+    s.sets_.assign(words * W, T(0));
+    s.slotBond_.assign(words * W, kNoBond);
+    for (std::uint32_t r = 0; r < runs.size(); ++r) {
+      for (std::uint32_t t = 0; t < runs[r].taskCount; ++t) {
+        const StencilTask& task = tasks[runs[r].firstTask + t];
+        for (std::uint32_t k = task.begin; k < task.end; ++k) {
+          const std::uint32_t word = (k / W) * runs[r].taskCount + t;
+          const auto [a, b] = s.particlesOf(r, word, k % W);
+          const std::size_t bond = bondIndex(model.bonds, a, b);
+          if (bond < model.bonds.size()) {
+            s.slotBond_[(s.flagBase_[r] + word) * W + k % W] = static_cast<std::uint32_t>(bond);
+          }
+        }
+      }
+    }
+    s.yields_.assign(static_cast<std::size_t>(threads), std::vector<StencilBreak>(longest));
+  }
   return loop;
 }
 
@@ -105,6 +123,13 @@ template <class T>
 void StencilBondLoop<T>::beforeEvaluation(const Model& model, const State& state,
                                           bool activeRegion) {
   if (activeRegion && rowActive_.size() != x_.size()) rowActive_.assign(x_.size(), 0);
+  if (!sets_.empty() && !setsRead_) {
+    for (std::size_t slot = 0; slot < sets_.size(); ++slot) {
+      const std::uint32_t bond = slotBond_[slot];
+      sets_[slot] = bond == kNoBond ? T(0) : static_cast<T>(state.plasticSet[bond]);
+    }
+    setsRead_ = true;
+  }
   if (state.brokenBonds == syncedBrokenBonds_) return;
   constexpr unsigned W = kStencilLanes<T>;
   std::fill(flags_.begin(), flags_.end(), StencilMask<T>(0));
@@ -140,7 +165,7 @@ template <class T>
 void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
                                    const std::uint8_t* rowActive, SimdTarget simd,
                                    std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
-                                   double& elastic, double& repulsion) {
+                                   double& elastic, double& repulsion, double& plasticWork) {
   const auto t = static_cast<std::size_t>(thread);
   const std::uint32_t* order = stencil_.order.data();
   const std::uint32_t begin = indexBegin_[t], end = indexBegin_[t + 1];
@@ -172,6 +197,9 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   in.srStiffness = static_cast<T>(pmbShortRangeStiffness(mat));
   in.nearZero = static_cast<T>(2.2204e-16);  // LAMMPS NEAR_ZERO
   in.shortRange = model.scene.ice.shortRange;
+  in.yieldStretch = static_cast<T>(mat.yieldStretch);
+  const bool crushes = !sets_.empty();
+  constexpr unsigned W = kStencilLanes<T>;
   StencilOutput<T> out{};
   out.fx = acc.fx.data();
   out.fy = acc.fy.data();
@@ -179,11 +207,23 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   out.sMin = acc.sMin.data();
   out.base = acc.base;
   out.breaks = breaks_[t].data();
+  out.yields = crushes ? yields_[t].data() : nullptr;
   const auto pass = passOf<T>(simd);
   for (std::uint32_t r = runBegin_[t]; r < runBegin_[t + 1]; ++r) {
     out.broken = flags_.data() + flagBase_[r];
     out.breakCount = 0;
+    out.yieldCount = 0;
+    in.plasticSet = crushes ? sets_.data() + std::size_t{flagBase_[r]} * W : nullptr;
     pass(in, stencil_.runs[r], out);
+    // Distinct bonds in every thread: the record is written without a lock.
+    for (std::uint32_t e = 0; e < out.yieldCount; ++e) {
+      const StencilBreak& y = out.yields[e];
+      for (unsigned lane = 0; lane < W; ++lane) {
+        if (!(y.lanes >> lane & 1u)) continue;
+        const std::size_t slot = (std::size_t{flagBase_[r]} + y.word) * W + lane;
+        state.plasticSet[slotBond_[slot]] = static_cast<double>(sets_[slot]);
+      }
+    }
     for (std::uint32_t e = 0; e < out.breakCount; ++e) {
       const StencilBreak& b = out.breaks[e];
       for (unsigned lane = 0; lane < kStencilLanes<T>; ++lane) {
@@ -193,6 +233,7 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   }
   elastic += static_cast<double>(out.elastic);
   repulsion += static_cast<double>(out.repulsion);
+  plasticWork += static_cast<double>(out.plasticWork);
 #pragma omp barrier
   // This thread's particles: its own sums, then the lower threads' halos in thread order.
   const bool trackFloor = mat.alpha > 0;

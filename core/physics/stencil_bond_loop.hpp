@@ -7,7 +7,9 @@
 //
 // The stencil keeps its own per-bond broken flags, in stencil bond order. State::broken
 // stays the record: bonds that break are written back to it, and the flags are rebuilt from
-// it whenever State::brokenBonds shows that something else changed it.
+// it whenever State::brokenBonds shows that something else changed it. For an ice that
+// crushes it keeps the bonds' plastic sets the same way: State::plasticSet is the record, read
+// once when the loop is made and written back for every bond that yields.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -40,7 +42,7 @@ class StencilBondLoop {
   // break are appended to `broken` as model particle pairs.
   void runThread(int thread, const Model& model, State& state, const std::uint8_t* rowActive,
                  SimdTarget simd, std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
-                 double& elastic, double& repulsion);
+                 double& elastic, double& repulsion, double& plasticWork);
 
   // Serial, after the bookkeeping of State::brokenCount and brokenBonds: marks this step's
   // broken bonds in State::broken.
@@ -79,6 +81,13 @@ class StencilBondLoop {
   std::vector<std::uint32_t> flagBase_;
   std::vector<std::vector<StencilBreak>> breaks_;  // per thread, room for its longest run
   std::size_t syncedBrokenBonds_ = 0;
+  // An ice that crushes: the plastic sets, one per lane of each mask word (slot), and the
+  // State::plasticSet index of each slot's bond (kNoBond for lanes without one).
+  std::vector<T> sets_;
+  std::vector<std::uint32_t> slotBond_;
+  std::vector<std::vector<StencilBreak>> yields_;  // per thread, as breaks_
+  bool setsRead_ = false;
+  static constexpr std::uint32_t kNoBond = 0xffffffffu;
 
   // The model particles of bond (run r, mask word w, lane l).
   std::pair<std::uint32_t, std::uint32_t> particlesOf(std::uint32_t r, std::uint32_t word,

@@ -27,6 +27,13 @@ HWY_INLINE std::uint64_t lowBits(unsigned n) {
 // The mask whose lane l is bit l of `bits` (lanes of d <= 64).
 template <class D>
 HWY_INLINE hn::Mask<D> maskFromBits(D d, std::uint64_t bits) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  // AVX-512 masks are bit words already (k registers): no trip through memory.
+  (void)d;
+  hn::Mask<D> m;
+  m.raw = static_cast<decltype(m.raw)>(bits);
+  return m;
+#endif
   std::uint8_t bytes[8];
   std::memcpy(bytes, &bits, sizeof bytes);  // little-endian: lane l is bit l % 8 of byte l / 8
   return hn::LoadMaskBits(d, bytes);
@@ -35,6 +42,9 @@ HWY_INLINE hn::Mask<D> maskFromBits(D d, std::uint64_t bits) {
 // Bit l set where lane l of m is.
 template <class D>
 HWY_INLINE std::uint64_t bitsFromMask(D d, hn::Mask<D> m) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  return static_cast<std::uint64_t>(m.raw) & lowBits(static_cast<unsigned>(hn::Lanes(d)));
+#endif
   std::uint8_t bytes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   hn::StoreMaskBits(d, m, bytes);
   std::uint64_t bits = 0;
@@ -76,6 +86,19 @@ HWY_INLINE hn::Vec<D> inverseSqrt(D d, hn::Vec<D> a) {
 #endif
     return hn::Div(hn::Set(d, T(1)), hn::Sqrt(a));
   }
+}
+
+// The lanes of p where m is set, zero elsewhere, from any address. AVX2 and AVX-512 load
+// only those lanes; the other targets' MaskedLoad (Highway 1.0) is an aligned whole load, so
+// there the whole vector is loaded unaligned and masked after: the buffers have guard
+// elements for the lanes that lie outside them (pmb_stencil_pass.hpp, kStencilGuard).
+template <class D>
+HWY_INLINE hn::Vec<D> maskedLoad(hn::Mask<D> m, D d, const hn::TFromD<D>* p) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
+  return hn::MaskedLoad(m, d, p);
+#else
+  return hn::IfThenElseZero(m, hn::LoadU(d, p));
+#endif
 }
 
 template <class D>

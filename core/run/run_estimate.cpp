@@ -109,8 +109,8 @@ void bytesOfRun(const Scene& scene, const PmbMaterial& mat, RunEstimate& e) {
       2 * (3 * elementBytes<decltype(Snapshot::positions)>() +
            elementBytes<decltype(Snapshot::damage)>() + elementBytes<decltype(Snapshot::speed)>() +
            elementBytes<decltype(Snapshot::detached)>());
-  // The stencil walks the bonds unless the ice crushes (its passes do not yield).
-  const KernelFootprint kernel = fastKernelFootprint(scene.precision, mat.crushes());
+  // The stencil walks the bonds of a lattice block (the estimate assumes it does).
+  const KernelFootprint kernel = fastKernelFootprint(scene.precision, false, mat.crushes());
   e.bytesPerParticle = perParticle + kernel.bytesPerParticle;
   e.bytesPerBond = perBond + kernel.bytesPerBond;
 }

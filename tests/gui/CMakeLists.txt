@@ -21,7 +21,8 @@ if(GTest_FOUND AND PROPICE_HAVE_TSAN AND NOT PROPICE_SANITIZE)
   target_link_options(propice_handoff_tsan PRIVATE -fsanitize=thread)
   target_link_libraries(propice_handoff_tsan PRIVATE GTest::gtest_main Eigen3::Eigen
                         OpenMP::OpenMP_CXX PkgConfig::TOMLPP nlohmann_json::nlohmann_json
-                        Threads::Threads)
+                        Threads::Threads hwy::hwy)
+  target_compile_definitions(propice_handoff_tsan PRIVATE HWY_DISABLED_TARGETS=HWY_SSSE3)
   add_test(NAME gui.handoff_tsan COMMAND propice_handoff_tsan)
   # libgomp is not instrumented: one OpenMP thread keeps its internals out of the report.
   # halt_on_error turns any report into a failure.
