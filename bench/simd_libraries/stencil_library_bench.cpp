@@ -11,9 +11,12 @@
 // The buffers are stencil_bond_loop.cpp's for one thread: kernel order, structure of arrays,
 // kStencilGuard elements around each, the broken bits in its layout. The versions run in
 // interleaved rounds (A B C ... A B C ...) so that the machine's noise falls on all of them
-// alike, and the table shows the median of the rounds. Each version's forces, broken bits and
-// break count are checked against the generic pass: max |dF| / max |F| below 1e-12 in double
-// and 1e-5 in float, the same bits; a version that differs makes the exit status 1.
+// alike; the table shows the median and the fastest of the rounds in ns per bond, and the
+// median of the rounds' ratios of the generic pass's time to the version's. Each version's
+// forces, broken bits and break count are checked against the generic pass: max |dF| / max |F|
+// below 1e-12 in double and 1e-5 in float, the same bits (in float a bond whose stretch is at
+// its limit to round-off may break in one and not the other: counted as a tie, not a
+// difference); a version that differs makes the exit status 1.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -292,7 +295,6 @@ bool run(const char* precision, const Model& model, const State& state,
   }
   const double bonds = static_cast<double>(stencil.bonds);
   const Version<T>& ref = versions.front();
-  const double genericNs = 1e9 * median(ref.seconds) / bonds;
   const double tolerance = std::is_same_v<T, float> ? 1e-5 : 1e-12;
   std::printf(
       "\n%s: %zu bonds, %zu broken beforehand, %zu break in the evaluation; median of "
@@ -303,6 +305,11 @@ bool run(const char* precision, const Model& model, const State& state,
   bool ok = true;
   for (const Version<T>& v : versions) {
     const double ns = 1e9 * median(v.seconds) / bonds;
+    // The ratio round by round: the generic pass ran moments before, under the same load.
+    std::vector<double> ratios;
+    for (std::size_t k = 0; k < v.seconds.size(); ++k) {
+      ratios.push_back(ref.seconds[k] / v.seconds[k]);
+    }
     const double best = 1e9 * *std::min_element(v.seconds.begin(), v.seconds.end()) / bonds;
     const double error = forceError(v, ref);
     std::size_t bitsDiffer = 0;
@@ -317,7 +324,7 @@ bool run(const char* precision, const Model& model, const State& state,
     const bool agrees = error < tolerance && (sameBits || ties);
     ok = ok && agrees;
     std::printf("  %-16s %9.3f %9.3f %9.3f %14.2e %10s %12.2e%s\n", v.name.c_str(), ns, best,
-                genericNs / ns, error, bits.c_str(),
+                median(ratios), error, bits.c_str(),
                 std::abs(v.elastic - ref.elastic) / ref.elastic, agrees ? "" : "  <- differs");
   }
   return ok;
