@@ -25,6 +25,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 #include <xsimd/xsimd.hpp>
 
@@ -59,8 +60,11 @@ using Pass = void (*)(const StencilInput<T>&, const StencilRun&, StencilOutput<T
 
 template <class T>
 struct Version {
+  Version(std::string name_, Pass<T> pass_, std::string peer_ = "")
+      : name(std::move(name_)), pass(pass_), peer(std::move(peer_)) {}
   std::string name;
   Pass<T> pass;
+  std::string peer;             // the Highway version of the same width, for an xsimd one
   std::vector<double> seconds;  // one per round
   // The last evaluation's results.
   std::vector<T> fx, fy, fz;
@@ -229,6 +233,15 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// The median over the rounds of a's time / b's: each round runs them moments apart, under the
+// same load, where the medians of their own times may come from different moments.
+template <class T>
+double pairedRatio(const Version<T>& a, const Version<T>& b) {
+  std::vector<double> ratios;
+  for (std::size_t k = 0; k < a.seconds.size(); ++k) ratios.push_back(a.seconds[k] / b.seconds[k]);
+  return median(ratios);
+}
+
 // max |F_v - F_ref| / max |F_ref| over the particles.
 template <class T>
 double forceError(const Version<T>& v, const Version<T>& ref) {
@@ -256,8 +269,7 @@ bool run(const char* precision, const Model& model, const State& state,
   Bench<T> bench(model, state, stencil);
   const auto arch = xsimd::available_architectures();
   std::vector<Version<T>> versions;
-  versions.push_back(
-      {"generic", static_cast<Pass<T>>(stencilPassGeneric), {}, {}, {}, {}, {}, 0, 0});
+  versions.emplace_back("generic", static_cast<Pass<T>>(stencilPassGeneric));
   const auto highway = [&](const char* name, SimdTarget target) {
     Pass<T> pass = nullptr;
     if constexpr (std::is_same_v<T, float>) {
@@ -265,7 +277,7 @@ bool run(const char* precision, const Model& model, const State& state,
     } else {
       pass = vectorStencilPassDouble(target);
     }
-    if (hasHighway(target) && pass) versions.push_back({name, pass, {}, {}, {}, {}, {}, 0, 0});
+    if (hasHighway(target) && pass) versions.emplace_back(name, pass);
   };
   // Highway 1.0.3's SSE4 MaskedLoad is IfThenElseZero(m, Load(d, p)), an aligned load
   // (movapd), and the partners' addresses are not aligned: that pass faults on this input.
@@ -278,13 +290,15 @@ bool run(const char* precision, const Model& model, const State& state,
   }
   highway("Highway AVX2", SimdTarget::Avx2);
   highway("Highway AVX-512", SimdTarget::Avx512);
-  const auto xs = [&](const char* name, bool available, Pass<T> pass) {
-    if (available) versions.push_back({name, pass, {}, {}, {}, {}, {}, 0, 0});
+  const auto xs = [&](const char* name, const char* peer, bool available, Pass<T> pass) {
+    if (available) versions.emplace_back(name, pass, peer);
   };
-  xs("xsimd SSE4.2", arch.sse4_2, static_cast<Pass<T>>(bench::xsimdStencilPassSse4));
-  xs("xsimd AVX2", arch.fma3_avx2, static_cast<Pass<T>>(bench::xsimdStencilPassAvx2));
+  xs("xsimd SSE4.2", "Highway SSE4", arch.sse4_2,
+     static_cast<Pass<T>>(bench::xsimdStencilPassSse4));
+  xs("xsimd AVX2", "Highway AVX2", arch.fma3_avx2,
+     static_cast<Pass<T>>(bench::xsimdStencilPassAvx2));
   // AVX-512 as Highway's AVX-512 target requires it: F, VL, DQ, BW.
-  xs("xsimd AVX-512",
+  xs("xsimd AVX-512", "Highway AVX-512",
      arch.avx512f && arch.avx512dq && arch.avx512bw && hasHighway(SimdTarget::Avx512),
      static_cast<Pass<T>>(bench::xsimdStencilPassAvx512));
   for (int round = 0; round <= rounds; ++round) {
@@ -300,15 +314,16 @@ bool run(const char* precision, const Model& model, const State& state,
       "\n%s: %zu bonds, %zu broken beforehand, %zu break in the evaluation; median of "
       "%d rounds\n",
       precision, stencil.bonds, bench.bitCount(bench.initialFlags()), ref.breaks, rounds);
-  std::printf("  %-16s %9s %9s %9s %14s %10s %12s\n", "version", "ns/bond", "min", "ratio",
-              "max|dF|/max|F|", "bits", "dE/E");
+  std::printf("  %-16s %9s %9s %9s %9s %14s %10s %12s\n", "version", "ns/bond", "min", "ratio",
+              "Hwy/this", "max|dF|/max|F|", "bits", "dE/E");
   bool ok = true;
   for (const Version<T>& v : versions) {
     const double ns = 1e9 * median(v.seconds) / bonds;
-    // The ratio round by round: the generic pass ran moments before, under the same load.
-    std::vector<double> ratios;
-    for (std::size_t k = 0; k < v.seconds.size(); ++k) {
-      ratios.push_back(ref.seconds[k] / v.seconds[k]);
+    char peer[16] = "";  // > 1: this xsimd version is faster than Highway's
+    for (const Version<T>& h : versions) {
+      if (!v.peer.empty() && h.name == v.peer) {
+        std::snprintf(peer, sizeof peer, "%.3f", pairedRatio(h, v));
+      }
     }
     const double best = 1e9 * *std::min_element(v.seconds.begin(), v.seconds.end()) / bonds;
     const double error = forceError(v, ref);
@@ -323,8 +338,8 @@ bool run(const char* precision, const Model& model, const State& state,
         sameBits ? "same" : std::to_string(bitsDiffer) + (ties ? " ties" : " differ");
     const bool agrees = error < tolerance && (sameBits || ties);
     ok = ok && agrees;
-    std::printf("  %-16s %9.3f %9.3f %9.3f %14.2e %10s %12.2e%s\n", v.name.c_str(), ns, best,
-                median(ratios), error, bits.c_str(),
+    std::printf("  %-16s %9.3f %9.3f %9.3f %9.9s %14.2e %10s %12.2e%s\n", v.name.c_str(), ns, best,
+                pairedRatio(ref, v), peer, error, bits.c_str(),
                 std::abs(v.elastic - ref.elastic) / ref.elastic, agrees ? "" : "  <- differs");
   }
   return ok;
