@@ -22,7 +22,7 @@ if(xsimd_FOUND AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
       set(flags -mavx512f -mavx512vl -mavx512dq -mavx512bw -mfma)
       # GCC 12 warns that the _mm512_undefined_* inside its own AVX-512 intrinsics are used
       # uninitialized once they are inlined into code built with -mavx512f (GCC bug 105593,
-      # fixed in 13); Highway's code, built with target attributes instead, does not see it.
+      # fixed in 13); Highway's sources, built with target attributes instead, do not trigger it.
       if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
         list(APPEND flags -Wno-uninitialized -Wno-maybe-uninitialized)
       endif()

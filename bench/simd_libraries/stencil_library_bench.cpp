@@ -10,7 +10,7 @@
 //
 // The buffers are stencil_bond_loop.cpp's for one thread: kernel order, structure of arrays,
 // kStencilGuard elements around each, the broken bits in its layout. The versions run in
-// interleaved rounds (A B C ... A B C ...) so that the machine's noise falls on all of them
+// interleaved rounds (A B C ... C B A ...) so that the machine's noise falls on all of them
 // alike; the table shows the median and the fastest of the rounds in ns per bond, and the
 // median of the rounds' ratios of the generic pass's time to the version's. Each version's
 // forces, broken bits and break count are checked against the generic pass: max |dF| / max |F|
@@ -302,7 +302,11 @@ bool run(const char* precision, const Model& model, const State& state,
      arch.avx512f && arch.avx512dq && arch.avx512bw && hasHighway(SimdTarget::Avx512),
      static_cast<Pass<T>>(bench::xsimdStencilPassAvx512));
   for (int round = 0; round <= rounds; ++round) {
-    for (Version<T>& v : versions) bench.evaluate(v);
+    // Forwards in even rounds, backwards in odd ones, so that no version always follows the
+    // same one (the caches and the clock it leaves behind).
+    for (std::size_t k = 0; k < versions.size(); ++k) {
+      bench.evaluate(versions[round % 2 ? versions.size() - 1 - k : k]);
+    }
     if (round == 0) {  // warm-up: not counted
       for (Version<T>& v : versions) v.seconds.clear();
     }

@@ -7,10 +7,12 @@
 //
 // What xsimd 8.1 does not have, and is done here with the instruction set's intrinsics on
 // the batches' registers (the shim below): masked loads and stores, and a mask from or to a
-// word of bits. Its AVX-512 rsqrt is the Xeon Phi instruction (AVX-512ER), so the 14-bit
-// estimate is an intrinsic too, and it has no AVX-512 FMA, so fma and fnma are intrinsics
-// there as well. Everything but the pass's entry points is in an anonymous namespace: the
-// same inline code compiled with -mavx512f and without must not be merged by the linker.
+// word of bits. Its AVX-512 rsqrt does not build with -mavx512f (double calls the Xeon Phi
+// instruction of AVX-512ER, float an intrinsic GCC does not have), so the 14-bit estimate is
+// an intrinsic too; its AVX-512 fma and fnma are a multiply and an add (no kernel for the
+// set), so they are intrinsics there as well. Everything but the pass's entry points is in an
+// anonymous namespace: the same inline code compiled with -mavx512f and without must not be
+// merged by the linker.
 #include "bench/simd_libraries/stencil_pass_xsimd.hpp"
 
 #include <immintrin.h>
