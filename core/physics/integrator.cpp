@@ -9,6 +9,12 @@ namespace propice {
 
 namespace {
 
+// The step's per-particle loops (kick, drift, layers) cost a few ns a particle: below this
+// many particles a fork and join of the OpenMP team (microseconds, more when a thread has to
+// be woken) costs more than the loop saves, and they run on the calling thread. Measured on
+// the default scene (5.8 k particles): docs/performance.md, "Small scenes".
+constexpr std::size_t kParallelParticleLoopMin = 32768;
+
 // The absorbing layers (ice.auto_absorbing_horizons, boundary.absorbing_faces): each layer
 // particle's velocity relative to the rigid motion decays by exp(-rate dt/2) per half step,
 // unconditionally stable however large rate dt is. The momentum it takes is the far field's
@@ -19,7 +25,8 @@ void absorb(const Model& model, State& state) {
   const Vec3 rigid = rigidVelocity(model.scene);
   const std::size_t n = model.particleCount();
   double px = 0, py = 0, pz = 0, kineticChange = 0;
-#pragma omp parallel for schedule(static) reduction(+ : px, py, pz, kineticChange)
+#pragma omp parallel for schedule(static) reduction(+ : px, py, pz, kineticChange) \
+    if (n >= kParallelParticleLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     const double decay = model.absorbHalfStepDecay[i];
     if (decay == 1 || state.layerDetached[i]) continue;
@@ -41,7 +48,7 @@ void halfKick(const Model& model, State& state, double halfDt) {
   const double inverseMass = 1.0 / model.particleMass;
   const Vec3 feed = model.scene.boundary.feedVelocity;
   const std::size_t n = model.particleCount();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelParticleLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (model.held[i]) {
       state.velocity[i] = feed;
@@ -85,7 +92,7 @@ StepStats step(const Model& model, State& state) {
 
   halfKick(model, state, 0.5 * dt);
   state.work.previousPosition = state.position;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelParticleLoopMin)
   for (std::size_t i = 0; i < n; ++i) state.position[i] += dt * state.velocity[i];
 
   stats.contact = resolveContacts(model, state, state.time, dt);

@@ -204,9 +204,11 @@ double bondEnergy(const Model& model, const State& state, std::uint32_t i, std::
   double s = 0;
   pmbBondForce(mat, state.position[j] - state.position[i], r0, beta, &s);
   if (!state.plasticSet.empty()) {  // the elastic stretch of a bond that has yielded
+    // The bond is stored in the row of its lower end (the stencil names its ends either way).
     const BondList& bonds = model.bonds;
-    for (std::uint32_t k = bonds.offset[i]; k < bonds.offset[i + 1]; ++k) {
-      if (bonds.partner[k] == j) s -= state.plasticSet[k];
+    const std::uint32_t low = std::min(i, j), high = std::max(i, j);
+    for (std::uint32_t k = bonds.offset[low]; k < bonds.offset[low + 1]; ++k) {
+      if (bonds.partner[k] == high) s -= state.plasticSet[k];
     }
   }
   return 0.5 * mat.micromodulus * s * s * r0 * beta * mat.volume * mat.volume;

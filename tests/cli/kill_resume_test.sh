@@ -30,9 +30,9 @@ wall=$(python3 -c "import sys; print(float(sys.argv[2]) - float(sys.argv[1]))" "
 echo "uninterrupted run: $wall s"
 
 # A random moment in (LOW, HIGH) of the uninterrupted run's wall time: moment LOW HIGH.
-moment() {
+moment() {  # moment LOW HIGH [SCALE]
   python3 -c "import random, sys; print(round(random.uniform(float(sys.argv[1]), float(sys.argv[2]))
-    * float(sys.argv[3]), 3))" "$1" "$2" "$wall"
+    * float(sys.argv[3]) * float(sys.argv[4]), 3))" "$1" "$2" "$wall" "${3:-1}"
 }
 
 # kill_after SIGNAL SECONDS FILE COMMAND...: runs COMMAND and signals it SECONDS after FILE
@@ -50,14 +50,27 @@ kill_after() {
   wait "$pid" || code=$?
   echo "  $signal after $delay s: exit $code"
   [[ $code != 137 ]] || kills=$((kills + 1))
+  last_code=$code
+}
+
+# A run timed against the uninterrupted one may finish before its kill on a loaded machine
+# (runs here vary by 2x): the trial's first kill is tried again, sooner, until it lands.
+kill_run_mid_way() {
+  local dir=$1 scale=1 attempt
+  for attempt in 1 2 3 4 5; do
+    rm -rf "$dir"
+    kill_after KILL "$(moment 0.1 0.9 "$scale")" "$dir/checkpoint" "$propice" run "$scene" \
+      --out "$dir" --checkpoint-every 0.05 "${run[@]}"
+    [[ $last_code != 137 ]] || return 0
+    scale=$(python3 -c "print($scale / 2)")
+  done
 }
 
 kills=0
 for trial in $(seq 1 "$trials"); do
   dir=$out/killed_$trial
   echo "trial $trial"
-  kill_after KILL "$(moment 0.1 0.9)" "$dir/checkpoint" "$propice" run "$scene" --out "$dir" \
-    --checkpoint-every 0.05 "${run[@]}"
+  kill_run_mid_way "$dir"
   test -e "$dir/checkpoint"
   whole_rows "$dir/loads.csv"
   # A resume has less left to run.
