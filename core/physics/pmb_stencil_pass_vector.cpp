@@ -24,6 +24,22 @@ HWY_BEFORE_NAMESPACE();
 namespace propice {
 namespace HWY_NAMESPACE {
 
+// Loads and stores of a task's lanes: whole vectors when every lane takes part, as in most
+// tasks inside the block, since AVX2's masked store (vmaskmov) costs several times a plain one
+// on the AMD cores this was measured on, and SSE4 and NEON store masked lanes one by one.
+template <class D>
+HWY_INLINE hn::Vec<D> loadLanes(bool whole, hn::Mask<D> m, D d, const hn::TFromD<D>* p) {
+  return whole ? hn::LoadU(d, p) : maskedLoad(m, d, p);
+}
+template <class D>
+HWY_INLINE void storeLanes(bool whole, hn::Vec<D> v, hn::Mask<D> m, D d, hn::TFromD<D>* p) {
+  if (whole) {
+    hn::StoreU(v, d, p);
+  } else {
+    hn::BlendedStore(v, m, d, p);
+  }
+}
+
 template <class T>
 HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& run,
                                  StencilOutput<T>& out) {
@@ -69,8 +85,10 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
       if (in.rowActive) mineBits &= ~zeroByteBits(in.rowActive + i0, valid);
       if (!mineBits) continue;
       const auto mine = maskFromBits(d, mineBits);
-      const V xi = maskedLoad(mine, d, px + i0), yi = maskedLoad(mine, d, py + i0);
-      const V zi = maskedLoad(mine, d, pz + i0), s0i = maskedLoad(mine, d, ps0 + i0);
+      const bool allMine = mineBits == lowBits(N);
+      const V xi = loadLanes(allMine, mine, d, px + i0), yi = loadLanes(allMine, mine, d, py + i0);
+      const V zi = loadLanes(allMine, mine, d, pz + i0),
+              s0i = loadLanes(allMine, mine, d, ps0 + i0);
       V fx = zero, fy = zero, fz = zero, sMin = infinity;
       for (unsigned t = 0; t < run.taskCount; ++t) {
         const StencilTask& task = tasks[t];
@@ -80,11 +98,12 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         const std::uint64_t laneBits = mineBits & lowBits(hi) & ~lowBits(lo);
         if (!laneBits) continue;
         const auto m = maskFromBits(d, laneBits);
+        const bool whole = laneBits == lowBits(N);
         const std::uint64_t brokenBits = (groupFlags[t] >> c) & lowBits(N);
-        const auto intact = maskFromBits(d, laneBits & ~brokenBits);
+        const auto intact = brokenBits ? maskFromBits(d, laneBits & ~brokenBits) : m;
         const std::uint32_t j0 = i0 + static_cast<std::uint32_t>(task.delta);
-        const V xj = maskedLoad(m, d, px + j0), yj = maskedLoad(m, d, py + j0);
-        const V zj = maskedLoad(m, d, pz + j0), s0j = maskedLoad(m, d, ps0 + j0);
+        const V xj = loadLanes(whole, m, d, px + j0), yj = loadLanes(whole, m, d, py + j0);
+        const V zj = loadLanes(whole, m, d, pz + j0), s0j = loadLanes(whole, m, d, ps0 + j0);
         const ClassConstants<T>& bondClass = classes[task.lengthClass];
         const V dx = hn::Sub(xj, xi), dy = hn::Sub(yj, yi), dz = hn::Sub(zj, zi);
         const V r2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
@@ -138,10 +157,10 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         fy = hn::Add(fy, gy);
         fz = hn::Add(fz, gz);
         const std::uint32_t jj = j0 - base;
-        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fxOut + jj), gx), m, d, fxOut + jj);
-        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fyOut + jj), gy), m, d, fyOut + jj);
-        hn::BlendedStore(hn::Sub(maskedLoad(m, d, fzOut + jj), gz), m, d, fzOut + jj);
-        hn::BlendedStore(hn::Min(maskedLoad(m, d, sMinOut + jj), sBond), m, d, sMinOut + jj);
+        storeLanes(whole, hn::Sub(loadLanes(whole, m, d, fxOut + jj), gx), m, d, fxOut + jj);
+        storeLanes(whole, hn::Sub(loadLanes(whole, m, d, fyOut + jj), gy), m, d, fyOut + jj);
+        storeLanes(whole, hn::Sub(loadLanes(whole, m, d, fzOut + jj), gz), m, d, fzOut + jj);
+        storeLanes(whole, hn::Min(loadLanes(whole, m, d, sMinOut + jj), sBond), m, d, sMinOut + jj);
         if (!hn::AllFalse(d, breaks)) {
           const auto lanes = static_cast<Word>(bitsFromMask(d, breaks) << c);
           groupFlags[t] = static_cast<Word>(groupFlags[t] | lanes);
@@ -150,10 +169,14 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         }
       }
       const std::uint32_t ii = i0 - base;
-      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fxOut + ii), fx), mine, d, fxOut + ii);
-      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fyOut + ii), fy), mine, d, fyOut + ii);
-      hn::BlendedStore(hn::Add(maskedLoad(mine, d, fzOut + ii), fz), mine, d, fzOut + ii);
-      hn::BlendedStore(hn::Min(maskedLoad(mine, d, sMinOut + ii), sMin), mine, d, sMinOut + ii);
+      storeLanes(allMine, hn::Add(loadLanes(allMine, mine, d, fxOut + ii), fx), mine, d,
+                 fxOut + ii);
+      storeLanes(allMine, hn::Add(loadLanes(allMine, mine, d, fyOut + ii), fy), mine, d,
+                 fyOut + ii);
+      storeLanes(allMine, hn::Add(loadLanes(allMine, mine, d, fzOut + ii), fz), mine, d,
+                 fzOut + ii);
+      storeLanes(allMine, hn::Min(loadLanes(allMine, mine, d, sMinOut + ii), sMin), mine, d,
+                 sMinOut + ii);
     }
   }
   out.elastic += sumOfLanes(d, elastic);

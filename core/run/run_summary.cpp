@@ -134,6 +134,9 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   std::string whyNot;
   j["bond_loop"] = usesLatticeStencil(model, &whyNot) ? std::string("lattice stencil")
                                                       : "partner-list rows (" + whyNot + ")";
+  // The instruction set of the bond passes, and the ones this CPU could have run.
+  j["simd"] = simdTargetName(model.simd);
+  j["simd_runnable"] = runnableSimdTargetList();
   std::size_t held = 0;
   for (auto h : model.held) held += h;
   j["held_particles"] = held;
