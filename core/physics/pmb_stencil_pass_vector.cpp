@@ -75,6 +75,7 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
   StencilBreak* const breakList = out.breaks;
   std::uint32_t breakCount = out.breakCount;
   const bool shortRange = in.shortRange;
+  const auto allLanes = hn::FirstN(d, N);
   for (unsigned g = 0; g < run.length; g += W) {
     Word* const groupFlags = brokenFlags + (g / W) * run.taskCount;
     for (unsigned c = 0; c < W && g + c < run.length; c += N) {
@@ -84,8 +85,8 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
       std::uint64_t mineBits = lowBits(valid);
       if (in.rowActive) mineBits &= ~zeroByteBits(in.rowActive + i0, valid);
       if (!mineBits) continue;
-      const auto mine = maskFromBits(d, mineBits);
       const bool allMine = mineBits == lowBits(N);
+      const auto mine = allMine ? allLanes : maskFromBits(d, mineBits);
       const V xi = loadLanes(allMine, mine, d, px + i0), yi = loadLanes(allMine, mine, d, py + i0);
       const V zi = loadLanes(allMine, mine, d, pz + i0),
               s0i = loadLanes(allMine, mine, d, ps0 + i0);
@@ -97,8 +98,8 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         const unsigned hi = task.end - p0 < N ? task.end - p0 : N;
         const std::uint64_t laneBits = mineBits & lowBits(hi) & ~lowBits(lo);
         if (!laneBits) continue;
-        const auto m = maskFromBits(d, laneBits);
         const bool whole = laneBits == lowBits(N);
+        const auto m = whole ? allLanes : maskFromBits(d, laneBits);
         const std::uint64_t brokenBits = (groupFlags[t] >> c) & lowBits(N);
         const auto intact = brokenBits ? maskFromBits(d, laneBits & ~brokenBits) : m;
         const std::uint32_t j0 = i0 + static_cast<std::uint32_t>(task.delta);
@@ -112,7 +113,11 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         const V rInverse = inverseSqrt(d, r2);
         const V r = hn::IfThenElseZero(apart, hn::Mul(r2, rInverse));
         V dr = hn::Sub(r, hn::Set(d, bondClass.r0));
-        dr = hn::IfThenElseZero(hn::And(m, hn::Le(nearZero, hn::Abs(dr))), dr);
+        if constexpr (sizeof(T) == 8) {
+          // LAMMPS's NEAR_ZERO: |r - r0| < 2.2e-16 m counts as 0. In float a nonzero dr is
+          // never that small (positions a few mm from the origin resolve to ~1e-10 m).
+          dr = hn::IfThenElseZero(hn::And(m, hn::Le(nearZero, hn::Abs(dr))), dr);
+        }
         V s = hn::Mul(dr, hn::Set(d, bondClass.inverse));
         const V energy = hn::Set(d, bondClass.energy);
         if (sets) {

@@ -59,31 +59,40 @@ HWY_INLINE std::uint64_t zeroByteBits(const std::uint8_t* p, unsigned n) {
   return bits;
 }
 
-// 1 / sqrt(a) in the precision of T. Float: the CPU's estimate (8 to 14 bits) and two
-// Newton steps, each three FMAs; double: a square root and a division, except where the
-// estimate is 14 bits (AVX-512), where two Newton steps reach double's 53.
+// 1 / sqrt(a) in the precision of T, from the CPU's estimate and Newton steps (each three
+// FMAs), which cost less than a square root and a division: those share one slow unit. The
+// estimate is 12 bits on SSE4 and AVX2, 14 on AVX-512, 8 on NEON and SVE; each step doubles
+// the bits. Double has no estimate of its own in Highway 1.0: AVX-512's 14-bit one is used
+// where there is one, else a square root and a division.
+template <class D>
+HWY_INLINE hn::Vec<D> newtonInverseSqrt(D d, hn::Vec<D> a, hn::Vec<D> y, int steps) {
+  using T = hn::TFromD<D>;
+  const auto half = hn::Set(d, T(0.5)), one = hn::Set(d, T(1));
+  for (int step = 0; step < steps; ++step) {
+    const auto e = hn::NegMulAdd(a, hn::Mul(y, y), one);
+    y = hn::MulAdd(hn::Mul(y, half), e, y);
+  }
+  return y;
+}
+
 template <class D>
 HWY_INLINE hn::Vec<D> inverseSqrt(D d, hn::Vec<D> a) {
   using T = hn::TFromD<D>;
+#if HWY_ARCH_X86
+  constexpr int kFloatSteps = 1;  // 12 or 14 bits to float's 24
+#else
+  constexpr int kFloatSteps = 2;  // 8 bits
+#endif
   if constexpr (sizeof(T) == 4) {
-    auto y = hn::ApproximateReciprocalSqrt(a);
-    for (int step = 0; step < 2; ++step) {
-      const auto e = hn::NegMulAdd(a, hn::Mul(y, y), hn::Set(d, T(1)));
-      y = hn::MulAdd(hn::Mul(y, hn::Set(d, T(0.5))), e, y);
-    }
-    return y;
+    return newtonInverseSqrt(d, a, hn::ApproximateReciprocalSqrt(a), kFloatSteps);
   } else {
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
     if constexpr (hn::MaxLanes(d) == 8) {
-      // Highway 1.0 has no double estimate; AVX-512's is 14 bits and single-cycle.
-      auto y = hn::Vec<D>{_mm512_rsqrt14_pd(a.raw)};
-      for (int step = 0; step < 2; ++step) {
-        const auto e = hn::NegMulAdd(a, hn::Mul(y, y), hn::Set(d, T(1)));
-        y = hn::MulAdd(hn::Mul(y, hn::Set(d, T(0.5))), e, y);
-      }
-      return y;
+      return newtonInverseSqrt(d, a, hn::Vec<D>{_mm512_rsqrt14_pd(a.raw)}, 2);  // 14 -> 56 bits
     }
 #endif
+    // Measured on AVX2 (Zen 5): float's estimate, converted, and three steps cost 1.25x a
+    // square root and a division.
     return hn::Div(hn::Set(d, T(1)), hn::Sqrt(a));
   }
 }
