@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/base/errors.hpp"
+#include "core/base/simd_target.hpp"
+#include "kernel_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -123,5 +125,34 @@ TEST(Model, SteppingThreadsFollowRequestEnvironmentAndSize) {
     setenv("OMP_NUM_THREADS", keep.c_str(), 1);
   } else {
     unsetenv("OMP_NUM_THREADS");
+  }
+}
+
+// The scene's simd key: a name that is not an instruction set is refused when read; one this
+// CPU or build does not run is refused when the model is built, naming the ones it runs.
+TEST(Scene, SimdKeyIsCheckedAndResolved) {
+  EXPECT_THROW(parseScene(test::kBlock, "block.toml", {"simd=\"avx9\""}), InputError);
+  const Scene best = parseScene(test::kBlock, "block.toml", {"simd=\"best\""});
+  EXPECT_EQ(best.simd, "best");
+  const std::vector<SimdTarget> runnable = runnableSimdTargets();
+  ASSERT_FALSE(runnable.empty());
+  EXPECT_EQ(runnable.back(), SimdTarget::Scalar);
+  EXPECT_EQ(resolveSimdTarget("scalar", "block.toml: simd"), SimdTarget::Scalar);
+  for (const std::string& name : simdTargetNames()) {
+    if (name == "best") continue;
+    bool runs = false;
+    for (SimdTarget t : runnable) runs |= name == simdTargetName(t);
+    if (runs) {
+      EXPECT_STREQ(simdTargetName(resolveSimdTarget(name, "block.toml: simd")), name.c_str());
+      continue;
+    }
+    try {
+      resolveSimdTarget(name, "block.toml: simd");
+      ADD_FAILURE() << name << " is not runnable here and was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("it runs: " + runnableSimdTargetList()),
+                std::string::npos)
+          << e.what();
+    }
   }
 }

@@ -1,6 +1,8 @@
 // Velocity Verlet step with supports, contact and load sampling, and the initial state.
 #include "core/physics/integrator.hpp"
 
+#include <algorithm>
+
 #include "core/ice/boundary.hpp"
 #include "core/physics/fragments.hpp"
 #include "core/physics/pmb_forces.hpp"
@@ -11,8 +13,8 @@ namespace {
 
 // The step's per-particle loops (kick, drift, layers) cost a few ns a particle: below this
 // many particles a fork and join of the OpenMP team (microseconds, more when a thread has to
-// be woken) costs more than the loop saves, and they run on the calling thread. Measured on
-// the default scene (5.8 k particles): docs/performance.md, "Small scenes".
+// be woken) costs more than the loop saves, and they run on the calling thread (the default
+// scene has 5.8 k particles; docs/performance.md, "Every CPU").
 constexpr std::size_t kParallelParticleLoopMin = 32768;
 
 // The absorbing layers (ice.auto_absorbing_horizons, boundary.absorbing_faces): each layer
@@ -91,7 +93,11 @@ StepStats step(const Model& model, State& state) {
   const std::size_t n = model.particleCount();
 
   halfKick(model, state, 0.5 * dt);
-  state.work.previousPosition = state.position;
+  // x(t) for the panels' swept contact; an indenter does not need it, and on a large model
+  // the copy is a measurable part of the step (2.5 MB a step on the disk benchmark).
+  const bool swept = std::any_of(model.bodies.begin(), model.bodies.end(),
+                                 [](const RigidBody& b) { return !b.spec.indenterStiffness; });
+  if (swept) state.work.previousPosition = state.position;
 #pragma omp parallel for schedule(static) if (n >= kParallelParticleLoopMin)
   for (std::size_t i = 0; i < n; ++i) state.position[i] += dt * state.velocity[i];
 

@@ -1,5 +1,5 @@
 // One bond's arithmetic in the kernel's precision, shared by the generic row and stencil
-// passes (the AVX-512 passes do the same on lane groups): stretch with LAMMPS's NEAR_ZERO
+// passes (the vector passes do the same on lane groups): stretch with LAMMPS's NEAR_ZERO
 // rule, the PMB force, the break test against the smaller s0 of the two ends, and the
 // bonded short-range force; for an ice that crushes, the yield in compression (the bond's
 // elastic stretch is s - s_p, and s_p follows s once that reaches -s_y). With s_p = 0 and
