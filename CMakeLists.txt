@@ -16,6 +16,7 @@ option(PROPICE_BUILD_RENDER "Build render/ and the executables that need VTK" ON
 option(PROPICE_BUILD_GUI "Build propice-gui (GLFW + Dear ImGui)" ON)
 option(PROPICE_TSAN "Build with ThreadSanitizer (for the hand-off tests)" OFF)
 option(PROPICE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PROPICE_FUZZ "Build the libFuzzer target tests/fuzz (clang; ASan and UBSan everywhere)" OFF)
 
 set(PROPICE_WARNINGS -Wall -Wextra -Werror)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -36,6 +37,20 @@ if(PROPICE_SANITIZE)
   endif()
   # Any undefined behaviour ends the test that met it (no recovery), like a memory error.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(PROPICE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PROPICE_FUZZ needs clang (libFuzzer): CXX=clang++-14 cmake ...")
+  endif()
+  if(PROPICE_TSAN)
+    message(FATAL_ERROR "PROPICE_FUZZ and PROPICE_TSAN cannot be combined; use two build dirs")
+  endif()
+  # Coverage feedback for libFuzzer in every library the target calls, and the sanitizers
+  # that turn a memory error or undefined behaviour into a crash the fuzzer reports.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -2,7 +2,7 @@
 # Installs what propice needs to build, test and render, from Debian 12's archive (as root).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config clang-format
+  build-essential cmake pkg-config clang-format clang-14 libclang-rt-14-dev
   libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
   libvtk9-dev libpng-dev jq libosmesa6-dev libglfw3-dev libimgui-dev
   xvfb xauth xdotool imagemagick ffmpeg

@@ -20,6 +20,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/lammps/CMakeLists.txt)
   add_subdirectory(validation/lammps)
 endif()
 
+if(PROPICE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The subsystem arrows of docs/architecture.md, checked on the include lines.
 add_test(NAME architecture.includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P

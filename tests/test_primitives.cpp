@@ -4,8 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/bodies/body_footprint.hpp"
 #include "core/bodies/panels.hpp"
 #include "core/bodies/primitives.hpp"
+#include "core/bodies/propeller.hpp"
+#include "core/bodies/rigid_body.hpp"
 
 namespace propice {
 namespace {
@@ -119,6 +122,60 @@ TEST(PanelMesh, AppendOffsetsGroupsAndKeepsIntegrals) {
   EXPECT_NEAR(a.enclosedVolume(), va + vb, 1e-14);
   EXPECT_LT(a.areaVectorSum(1).norm(), 1e-14);
   EXPECT_NEAR((a.controlPoint[na] - b.controlPoint[0]).norm(), 0, 1e-15);
+}
+
+// The run estimate counts a body's panels before it is built (core/bodies/body_footprint.hpp):
+// the count must be the generator's, for every shape and for resolutions that round.
+TEST(BodyFootprint, PanelsAreTheMeshGeneratorsCount) {
+  BodySpec sphere;
+  sphere.shape = BodyShape::Sphere;
+  sphere.radius = 0.01;
+  BodySpec box;
+  box.shape = BodyShape::Box;
+  box.boxSize = Vec3(0.03, 0.011, 0.007);
+  BodySpec cylinder;
+  cylinder.shape = BodyShape::Cylinder;
+  cylinder.radius = 0.004;
+  cylinder.length = 0.037;
+  for (int resolution : {4, 7, 24, 33}) {
+    SCOPED_TRACE(resolution);
+    sphere.resolution = box.resolution = cylinder.resolution = resolution;
+    EXPECT_EQ(bodyFootprint(sphere, 1e-3).panels,
+              static_cast<double>(sphereMesh(0.01, resolution).panelCount()));
+    EXPECT_EQ(bodyFootprint(box, 1e-3).panels,
+              static_cast<double>(boxMesh(box.boxSize, resolution).panelCount()));
+    EXPECT_EQ(bodyFootprint(cylinder, 1e-3).panels,
+              static_cast<double>(
+                  cylinderMesh(cylinder.radius, cylinder.length, resolution).panelCount()));
+  }
+  BodySpec propeller;
+  propeller.shape = BodyShape::Propeller;
+  for (const char* file : {"ice_class_4blade.toml", "dtmb4119.toml"}) {
+    propeller.geometryFile = std::string(PROPICE_ASSET_DIR) + "/propellers/" + file;
+    const PropellerGeometry g = loadPropellerGeometry(propeller.geometryFile);
+    for (int panels : {3, 12, 17}) {
+      SCOPED_TRACE(std::string(file) + " " + std::to_string(panels));
+      propeller.radialPanels = propeller.chordwisePanels = panels;
+      EXPECT_EQ(bodyFootprint(propeller, 1e-3).panels,
+                static_cast<double>(buildPropellerMesh(g, panels, panels).panelCount()));
+    }
+  }
+  // A cylinder far thinner than long asks for billions of panels: counted, not built.
+  cylinder.radius = 1e-9;
+  cylinder.length = 100;
+  EXPECT_GT(bodyFootprint(cylinder, 1e-3).panels, 1e12);
+}
+
+// The contact grid's cells are not much smaller than the panels: a 5 m sphere of 32 x 16
+// panels on a 2 mm lattice (cells of R / 64) listed each triangle in hundreds of cells, and
+// building the grid took 12 s under the sanitizers (found by the fuzz target).
+TEST(PanelGrid, ALargeCoarseBodyListsEachTriangleInFewCells) {
+  BodySpec sphere;
+  sphere.shape = BodyShape::Sphere;
+  sphere.radius = 5.005;
+  sphere.resolution = 32;
+  const RigidBody body = makeRigidBody(sphere, 0.002);
+  EXPECT_LT(body.grid.cellEntries(), 100 * body.grid.triangleCount());
 }
 
 TEST(Primitives, RejectBadArguments) {

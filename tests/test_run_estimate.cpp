@@ -126,6 +126,26 @@ TEST(RunEstimate, RefusesMoreParticlesThanAModelHoldsEvenWithForce) {
   EXPECT_NE(refusal(scene, e, 1e20, true).find("more than a model can hold"), std::string::npos);
 }
 
+// A body's mesh is counted before it is built: a cylinder of radius 1e-9 m and length 1 m at
+// near-square panels would need some 4e9 of them (its int panel counts overflowed), and a
+// sphere at resolution 512 on a tiny block took 54 MB that the estimate did not count.
+TEST(RunEstimate, CountsTheBodiesAndRefusesAMeshOfBillionsOfPanels) {
+  const std::string body =
+      "body = [{shape = \"sphere\", radius = 0.01, center = [0.1, 0, 0], resolution = 512}]\n" +
+      kPlate;
+  const RunEstimate sphere = estimateRun(sceneOf(body), 1);
+  EXPECT_EQ(sphere.bodyPanels, 512.0 * 256);
+  EXPECT_GT(sphere.bodyBytes, 50e6);
+  EXPECT_GT(sphere.memoryBytes, kProcessBaseBytes + sphere.bodyBytes);
+  const Scene thin = sceneOf(body, {"body.0.shape=\"cylinder\"", "body.0.radius=1e-9",
+                                    "body.0.length=1", "body.0.resolution=24"});
+  const RunEstimate e = estimateRun(thin, 1);
+  EXPECT_GT(e.largestBodyPanels, kMaxBodyPanels);
+  const std::string m = refusal(thin, e, 1e20, true);
+  EXPECT_NE(m.find("body.0"), std::string::npos) << m;
+  EXPECT_NE(m.find("more than a body can hold"), std::string::npos) << m;
+}
+
 TEST(RunEstimate, RefusesARunOfYearsNamingTheStepCount) {
   const Scene scene = sceneOf(kPlate, {"time.steps=1000000000000"});
   const RunEstimate e = estimateRun(scene, 1);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/base/errors.hpp"
+#include "core/bodies/propeller.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -96,6 +97,36 @@ center = [0.01, 0, 0]
   const auto model = test::modelFromToml(toml, {"body.0.radius=0.002", "ice.dx=0.002"});
   EXPECT_DOUBLE_EQ(model->scene.bodies[0].radius, 0.002);
   EXPECT_EQ(model->particleCount(), 8u);
+}
+
+// Inputs that once ended in something other than a result or an InputError, found by the
+// fuzz target (tests/fuzz) or while writing it (docs/reliability.md lists them).
+const std::string kPropeller = kValid + R"(
+[[body]]
+shape = "propeller"
+geometry = "../assets/propellers/ice_class_4blade.toml"
+center = [0.5, 0, 0]
+)";
+
+TEST(Scene, BodyIndexOfTwentyDigitsIsPastTheEntries) {
+  // std::stoul threw std::out_of_range, which no caller catches.
+  const std::string e = errorOf(kPropeller, {"body.99999999999999999999.rotation_rate=1"});
+  EXPECT_NE(e.find("--set body.99999999999999999999.rotation_rate"), std::string::npos) << e;
+  EXPECT_NE(e.find("past the 1 [[body]] entries"), std::string::npos) << e;
+}
+
+TEST(Scene, TwoChordwisePanelsAreRefusedAtTheKey) {
+  // The scene allowed 2; the mesh needs 3 and said so without naming the file or the key.
+  const std::string e = errorOf(kPropeller, {"body.0.chordwise_panels=2"});
+  EXPECT_NE(e.find("body.0.chordwise_panels"), std::string::npos) << e;
+}
+
+TEST(Scene, GeometryThatIsADeviceIsRefused) {
+  // geometry = "/dev/zero" passed the existence check and was then read without end.
+  const std::string e = errorOf(kPropeller, {"body.0.geometry=\"/dev/zero\""});
+  EXPECT_NE(e.find("body.0.geometry"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  EXPECT_THROW(loadPropellerGeometry("/dev/zero"), InputError);
 }
 
 TEST(Scene, ShippedScenesLoad) {

@@ -33,6 +33,8 @@ class PanelGrid {
   const Vec3& lower() const { return lo_; }
   const Vec3& upper() const { return hi_; }
   std::size_t triangleCount() const { return tris_.size(); }
+  // Triangle entries over all cells: a triangle is listed in every cell its box touches.
+  std::size_t cellEntries() const { return items_.size(); }
 
  private:
   struct Triangle {

@@ -47,6 +47,8 @@ struct PropellerGeometry {
 
 // Reads a geometry file; throws InputError (file, key, allowed values) on bad input.
 PropellerGeometry loadPropellerGeometry(const std::string& path);
+// The same from the file's text; `path` names it in messages and becomes sourcePath.
+PropellerGeometry parsePropellerGeometry(const std::string& tomlText, const std::string& path);
 
 // Body-frame conventions of every propeller mesh (docs/propeller-format.md):
 // - Shaft axis +x, propeller centre at the origin, blade 0's reference (generator) line along

@@ -31,7 +31,11 @@ void rejectUnknownKeys(const toml::table& table, const TableReader& reader,
 }  // namespace
 
 PropellerGeometry loadPropellerGeometry(const std::string& path) {
-  const toml::table root = parseTomlText(readTextFile(path), path);
+  return parsePropellerGeometry(readTextFile(path), path);
+}
+
+PropellerGeometry parsePropellerGeometry(const std::string& tomlText, const std::string& path) {
+  const toml::table root = parseTomlText(tomlText, path);
   TableReader top(root, path, "");
   rejectUnknownKeys(root, top,
                     {"name", "blades", "diameter", "hub_diameter", "hub_length", "section_family",

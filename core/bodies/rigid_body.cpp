@@ -75,6 +75,21 @@ std::vector<RigidBody::Sphere> groupBoundingSpheres(const PanelMesh& mesh) {
   return spheres;
 }
 
+// The mean over the panels of the longest edge of their bounding boxes [m].
+double meanPanelExtent(const PanelMesh& mesh) {
+  if (mesh.quads.empty()) return 0;
+  double sum = 0;
+  for (const auto& q : mesh.quads) {
+    Vec3 lo = mesh.vertices[static_cast<std::size_t>(q[0])], hi = lo;
+    for (int v : q) {
+      lo = lo.cwiseMin(mesh.vertices[static_cast<std::size_t>(v)]);
+      hi = hi.cwiseMax(mesh.vertices[static_cast<std::size_t>(v)]);
+    }
+    sum += (hi - lo).maxCoeff();
+  }
+  return sum / static_cast<double>(mesh.quads.size());
+}
+
 }  // namespace
 
 RigidBody makeRigidBody(const BodySpec& spec, double dx) {
@@ -101,9 +116,13 @@ RigidBody makeRigidBody(const BodySpec& spec, double dx) {
   body.boundingRadius = body.mesh.boundingRadius();
   body.groupSpheres = groupBoundingSpheres(body.mesh);
   // Cells of about two lattice spacings: a step's body-frame segment spans one or two cells.
+  // Not much below the panels' size either: a large body of coarse panels (a sphere of 5 m
+  // in 32 x 16 panels, at R / 64) put each triangle in a thousand cells, and the grid took
+  // 12 s to build under the sanitizers; at a quarter of the mean panel extent a triangle
+  // spans some 4^3 cells. The shipped scenes' panels are too small for this floor to apply.
   const Vec3 extent =
       body.mesh.vertices.empty() ? Vec3::Ones() : Vec3::Constant(body.boundingRadius);
-  const double cell = std::max(2 * dx, extent.maxCoeff() / 64);
+  const double cell = std::max({2 * dx, extent.maxCoeff() / 64, 0.25 * meanPanelExtent(body.mesh)});
   body.grid = PanelGrid(body.mesh, cell);
   return body;
 }

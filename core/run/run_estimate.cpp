@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/base/errors.hpp"
+#include "core/bodies/body_footprint.hpp"
 #include "core/ice/bonds.hpp"
 #include "core/ice/material.hpp"
 #include "core/model/model.hpp"
@@ -115,9 +116,25 @@ void bytesOfRun(const Scene& scene, const PmbMaterial& mat, RunEstimate& e) {
   e.bytesPerBond = perBond + kernel.bytesPerBond;
 }
 
-// The process before its model: code, the libraries (VTK is large), OpenMP's pools [bytes];
-// measured as the peak resident set of `propice run` on a scene of a few particles.
-constexpr double kProcessBaseBytes = 80e6;
+// A panel while its body is built: the mesh's vertex, quad, group, control point, normal and
+// area, the contact grid's two triangles and their cell entries, and the doubling of the
+// vectors as they grow. Measured as the peak heap of building a sphere of resolution 512
+// (131,072 panels) on a 64-particle block, 54.0 MB: 412 B a panel; rounded up.
+constexpr double kBytesPerPanel = 450;
+// A contact grid cell: its list while the grid is built and its start index.
+constexpr double kBytesPerGridCell = 32;
+
+void bodiesOfRun(const Scene& scene, RunEstimate& e) {
+  for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
+    const BodyFootprint f = bodyFootprint(scene.bodies[b], scene.ice.dx);
+    e.bodyPanels += f.panels;
+    e.bodyBytes += f.panels * kBytesPerPanel + f.gridCells * kBytesPerGridCell;
+    if (f.panels > e.largestBodyPanels) {
+      e.largestBodyPanels = f.panels;
+      e.largestBody = b;
+    }
+  }
+}
 
 }  // namespace
 
@@ -140,7 +157,9 @@ RunEstimate estimateRun(const Scene& scene, int threads) {
                                                (elementBytes<decltype(BondList::partner)>() +
                                                 elementBytes<decltype(BondList::lengthClass)>());
   const double running = e.particles * e.bytesPerParticle + e.bonds * e.bytesPerBond;
-  e.memoryBytes = kProcessBaseBytes + std::max(building, running);
+  // The bodies are built before the lattice and kept.
+  bodiesOfRun(scene, e);
+  e.memoryBytes = kProcessBaseBytes + e.bodyBytes + std::max(building, running);
 
   // An interior particle has the largest stiffness sum, so its bound is the model's
   // (stableTimeStep, core/model/model.cpp).
@@ -188,6 +207,8 @@ nlohmann::json runEstimateJson(const RunEstimate& e, double availableBytes) {
   j["estimated_bonds"] = e.bonds;
   j["bytes_per_particle"] = e.bytesPerParticle;
   j["bytes_per_bond"] = e.bytesPerBond;
+  j["estimated_body_panels"] = e.bodyPanels;
+  j["body_bytes"] = e.bodyBytes;
   j["estimated_dt_s"] = e.dt_s;
   j["estimated_steps"] = e.steps;
   j["estimated_wall_time_s"] = e.expectedWallTime_s;
@@ -225,7 +246,8 @@ std::string count(double n) {
   return buf;
 }
 std::string sizeOf(const RunEstimate& e) {
-  return count(e.particles) + " particles, " + count(e.bonds) + " bonds";
+  return count(e.particles) + " particles, " + count(e.bonds) + " bonds" +
+         (e.bodyPanels > 0 ? ", " + count(e.bodyPanels) + " body panels" : "");
 }
 }  // namespace
 
@@ -240,7 +262,21 @@ void refuseWhatCannotFit(const Scene& scene, const RunEstimate& e, double availa
                          count(static_cast<double>(kMaxParticles)) + "), and the run would need " +
                          memory + "; increase ice.dx or shrink ice.size");
   }
+  if (e.largestBodyPanels > kMaxBodyPanels) {
+    const std::string body = "body." + std::to_string(e.largestBody);
+    throw InputError(file + ": " + body, "its mesh would have " + count(e.largestBodyPanels) +
+                                             " panels, more than a body can hold (" +
+                                             count(kMaxBodyPanels) + "); lower " + body +
+                                             ".resolution (radial_panels, chordwise_panels " +
+                                             "for a propeller) or make its panels larger");
+  }
   if (force) return;
+  if (e.memoryBytes > availableBytes && e.bodyBytes > 0.5 * e.memoryBytes) {
+    const std::string body = "body." + std::to_string(e.largestBody);
+    throw InputError(file + ": " + body, "the run needs " + memory + ", most of it for the " +
+                                             "bodies' meshes; lower " + body +
+                                             ".resolution (or its panels), or pass --force");
+  }
   if (e.memoryBytes > availableBytes) {
     throw InputError(file + ": ice.dx", "the run needs " + memory +
                                             "; increase ice.dx (memory grows as 1/dx^3) or "

@@ -18,12 +18,24 @@ struct RunEstimate {
   double bondsPerParticle = 0;  // stored bonds of an interior particle (half its family)
   double bytesPerParticle = 0;  // Model, State and the fast kernel's scratch
   double bytesPerBond = 0;
+  // The rigid bodies: their panels and the bytes of their meshes and contact grids
+  // (core/bodies/body_footprint.hpp); `largestBodyPanels` is the body with the most, `body`
+  // its index.
+  double bodyPanels = 0;
+  double bodyBytes = 0;
+  double largestBodyPanels = 0;
+  std::size_t largestBody = 0;
   double memoryBytes = 0;  // peak resident memory the run is expected to need
   double dt_s = 0;         // the step the model will use (from an interior particle's bound)
   double steps = 0;
   double expectedWallTime_s = 0;  // at kBondUpdatesPerSecondPerThread
   int threads = 1;
 };
+
+// The process before its model: code, the libraries (VTK is large), OpenMP's pools [bytes];
+// measured as the peak resident set of `propice run` on a scene of a few particles. Part of
+// every memoryBytes.
+constexpr double kProcessBaseBytes = 80e6;
 
 // `threads`: the stepping threads asked for (0: steppingThreads' rule on the estimated bonds).
 RunEstimate estimateRun(const Scene& scene, int threads = 0);
@@ -32,12 +44,16 @@ RunEstimate estimateRun(const Scene& scene, int threads = 0);
 // sysconf reports), lowered to the address-space limit (ulimit -v) when one is set [bytes].
 double availableMemoryBytes();
 
+// More panels than one body's mesh may have: its vertex indices are int, and long before that
+// the mesh is the size of a large model. Refused even with --force, as kMaxParticles is.
+constexpr double kMaxBodyPanels = 1e8;
+
 // The longest run started without --force: an estimate beyond it is almost surely a typo.
 constexpr double kLongestRunWithoutForce_s = 30.0 * 24 * 3600;
 
 // Throws InputError naming the key to change when the run needs more memory than
 // `availableBytes` or longer than kLongestRunWithoutForce_s, unless `force`; and always when
-// it has more particles than the model can index.
+// it has more particles than the model can index or a body more than kMaxBodyPanels panels.
 void refuseUnfitRun(const Scene& scene, const RunEstimate& estimate, double availableBytes,
                     bool force);
 // The memory half of that alone, for the GUI, whose runs go on past their end.

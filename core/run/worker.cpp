@@ -51,7 +51,25 @@ void SimulationWorker::post(const Command& command) {
   commands_.push_back(command);
 }
 
+std::future<void> SimulationWorker::visit(StateVisit visit) {
+  std::packaged_task<void(const Model&, const State&, double)> task(std::move(visit));
+  std::future<void> done = task.get_future();
+  std::lock_guard lock(commandMutex_);
+  visits_.push_back(std::move(task));
+  return done;
+}
+
+void SimulationWorker::runVisits() {
+  std::vector<std::packaged_task<void(const Model&, const State&, double)>> pending;
+  {
+    std::lock_guard lock(commandMutex_);
+    pending.swap(visits_);
+  }
+  for (auto& task : pending) task(*model_, state_, lastPublishSim_);
+}
+
 bool SimulationWorker::applyCommands() {
+  runVisits();
   std::vector<Command> pending;
   {
     std::lock_guard lock(commandMutex_);
@@ -171,6 +189,7 @@ void SimulationWorker::loop() {
   }
   // The last state is always shown (the batch tool's final frame).
   if (state_.step != lastPublishedStep_) publish({});
+  runVisits();
   running_ = false;
   finished_ = true;
   sink_.close();

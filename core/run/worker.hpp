@@ -4,6 +4,7 @@
 #pragma once
 #include <atomic>
 #include <functional>
+#include <future>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -42,6 +43,10 @@ struct WorkerOptions {
 // progress). Must be quick; it runs between steps. Returning false ends the run.
 using StepObserver = std::function<bool(const Model&, const State&, const StepStats&)>;
 
+// Work on the live state from outside the worker (a checkpoint of the GUI's run): called on the
+// worker thread between two steps with the model, the state and lastPublishSim().
+using StateVisit = std::function<void(const Model&, const State&, double lastPublishSim)>;
+
 class SimulationWorker {
  public:
   SimulationWorker(std::shared_ptr<const Model> model, SnapshotSink& sink, WorkerOptions options,
@@ -55,6 +60,9 @@ class SimulationWorker {
 
   void start();
   void post(const Command& command);
+  // Runs `visit` between two steps (within a step, or 5 ms when paused); the future is ready
+  // once it has run and rethrows what it threw. Visits still queued when the run ends run then.
+  std::future<void> visit(StateVisit visit);
   // Blocks until the thread has finished (end of run or Stop).
   void join();
 
@@ -79,6 +87,7 @@ class SimulationWorker {
   void loop();
   void publish(const RunStats& stats);
   bool applyCommands();  // false when asked to stop
+  void runVisits();
 
   std::shared_ptr<const Model> model_;
   SnapshotSink& sink_;
@@ -89,6 +98,7 @@ class SimulationWorker {
   int threads_ = 1;
   std::mutex commandMutex_;
   std::vector<Command> commands_;
+  std::vector<std::packaged_task<void(const Model&, const State&, double)>> visits_;
   long pendingSteps_ = 0;
   std::uint64_t lastPublishedStep_ = ~std::uint64_t{0};
   double lastPublishSim_ = 0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -17,6 +18,14 @@ namespace {
 
 bool isIndex(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+// An index of --set body.N.key: more digits than any [[body]] count saturate instead of
+// overflowing (std::stoul threw std::out_of_range for 20 digits or more), so that the caller
+// says "past the entries".
+std::size_t indexValue(const std::string& digits) {
+  if (digits.size() > 9) return std::numeric_limits<std::size_t>::max();
+  return static_cast<std::size_t>(std::stoul(digits));
 }
 
 // Applies one "dotted.key=value" override. The value is read as TOML; a bare word that is
@@ -40,11 +49,13 @@ void applyOverride(toml::table& root, const std::string& assignment) {
     toml::node* next = t->get(parts[i]);
     if (next && next->is_array_of_tables()) {
       toml::array& arr = *next->as_array();
-      std::size_t index = 0;
-      if (i + 2 < parts.size() && isIndex(parts[i + 1])) index = std::stoul(parts[++i]);
+      const std::string& name = parts[i];
+      std::string indexText = "0";
+      if (i + 2 < parts.size() && isIndex(parts[i + 1])) indexText = parts[++i];
+      const std::size_t index = indexValue(indexText);
       if (index >= arr.size()) {
-        throw InputError("--set " + key, "index " + std::to_string(index) + " is past the " +
-                                             std::to_string(arr.size()) + " [[" + parts[i] +
+        throw InputError("--set " + key, "index " + indexText + " is past the " +
+                                             std::to_string(arr.size()) + " [[" + name +
                                              "]] entries");
       }
       t = arr[index].as_table();
@@ -166,9 +177,15 @@ BodySpec readBody(TableReader r, const std::filesystem::path& sceneDir, std::siz
     if (!std::filesystem::exists(g)) {
       throw InputError(r.where("geometry"), "file not found: " + g.string());
     }
+    // A device or a folder would be read without end (geometry = "/dev/zero") or not at all.
+    if (!std::filesystem::is_regular_file(g)) {
+      throw InputError(r.where("geometry"), "is not a regular file: " + g.string());
+    }
     b.geometryFile = std::filesystem::weakly_canonical(g).string();
     b.radialPanels = static_cast<int>(r.integer("radial_panels", 12, 2, 200));
-    b.chordwisePanels = static_cast<int>(r.integer("chordwise_panels", 12, 2, 200));
+    // 3 at least: the section's ring needs a panel between the two edges on each side, and
+    // buildPropellerMesh refuses fewer (with 2 it did, without naming the key).
+    b.chordwisePanels = static_cast<int>(r.integer("chordwise_panels", 12, 3, 200));
   } else if (shape == "sphere") {
     b.shape = BodyShape::Sphere;
     b.radius = r.number("radius", std::nullopt, 0, 100, true);

@@ -211,9 +211,18 @@ toml::table parseTomlText(const std::string& text, const std::string& file) {
 std::string readTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read up to the limit and one byte more, so that a device without end (/dev/zero named as
+  // a geometry file) is refused instead of filling the memory.
+  std::string text;
+  char chunk[65536];
+  while (text.size() <= kLargestTextFileBytes && in.read(chunk, sizeof chunk).gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (text.size() > kLargestTextFileBytes) {
+    throw InputError(path, "is larger than " + std::to_string(kLargestTextFileBytes >> 20) +
+                               " MB; a scene or geometry file is a few kB");
+  }
+  return text;
 }
 
 }  // namespace propice

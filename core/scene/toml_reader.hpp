@@ -4,6 +4,7 @@
 #pragma once
 #include <toml++/toml.h>
 
+#include <cstddef>
 #include <optional>
 #include <set>
 #include <string>
@@ -54,6 +55,8 @@ class TableReader {
 
 // Parses TOML text; a syntax error becomes InputError "file:line:column: description".
 toml::table parseTomlText(const std::string& text, const std::string& file);
+// The whole file; throws InputError when it cannot be opened or holds more than this.
+constexpr std::size_t kLargestTextFileBytes = std::size_t{16} << 20;
 std::string readTextFile(const std::string& path);
 
 }  // namespace propice
