@@ -25,6 +25,7 @@ add_executable(propice-gui
   ${CMAKE_CURRENT_LIST_DIR}/scene_session.cpp
   ${CMAKE_CURRENT_LIST_DIR}/viewer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/viewer_3d_view.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/viewer_checkpoint.cpp
   ${CMAKE_CURRENT_LIST_DIR}/viewer_input.cpp
   ${CMAKE_CURRENT_LIST_DIR}/viewer_loads_panel.cpp
   ${CMAKE_CURRENT_LIST_DIR}/viewer_output.cpp

@@ -28,11 +28,12 @@ BuildResult buildFromFile(const std::string& path, const std::vector<std::string
   return r;
 }
 
-Session::Session(Scene s, std::shared_ptr<const Model> m, bool run)
+Session::Session(Scene s, std::shared_ptr<const Model> m, bool run, std::optional<State> initial,
+                 int requestedThreads)
     : scene(std::move(s)), model(std::move(m)) {
   // As the batch tool: OMP_NUM_THREADS when set, else by model size (a small scene steps
   // on one thread and leaves the other core to the renderer).
-  threads = steppingThreads(*model);
+  threads = steppingThreads(*model, requestedThreads);
   cost = estimateCost(*model, threads);
   memoryEstimate_bytes = estimateRun(scene, threads).memoryBytes;
   WorkerOptions wo;
@@ -40,7 +41,8 @@ Session::Session(Scene s, std::shared_ptr<const Model> m, bool run)
   wo.startRunning = run;
   wo.stopAtEnd = false;  // the viewer pauses at the end; the user may go on
   wo.publishEveryWall_s = kPublishEvery_s;
-  worker = std::make_unique<SimulationWorker>(model, mailbox, wo);
+  worker = initial ? std::make_unique<SimulationWorker>(model, std::move(*initial), mailbox, wo)
+                   : std::make_unique<SimulationWorker>(model, mailbox, wo);
   worker->start();
 }
 

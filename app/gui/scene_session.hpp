@@ -2,6 +2,7 @@
 // building the first two from a scene file.
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,10 @@ struct Session {
   LatestSnapshot mailbox;
   std::unique_ptr<SimulationWorker> worker;
 
-  // Starts the worker, running at once when `run`.
-  Session(Scene s, std::shared_ptr<const Model> m, bool run);
+  // Starts the worker, running at once when `run`; from `initial` (a checkpoint's state, with
+  // the thread count it was stepped with, 0: the usual rule) instead of t = 0 when given.
+  Session(Scene s, std::shared_ptr<const Model> m, bool run,
+          std::optional<State> initial = std::nullopt, int requestedThreads = 0);
   double duration_s() const { return model->time.dt * static_cast<double>(model->time.steps); }
   double rotationRate() const {
     return scene.bodies.empty() ? 0.0 : scene.bodies.front().rotationRate;

@@ -39,6 +39,7 @@ int Viewer::run() {
     const double frameStart = m.window.time();
     m.window.pollEvents();
     m.pollParameterBuild(frameStart);
+    m.pollCheckpointSave();
     m.takeSnapshot();
 
     m.window.beginUi();

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ namespace propice::gui {
 
 inline constexpr float kPanelWidth = 390;   // left control panel [px]
 inline constexpr float kStatusHeight = 28;  // status bar [px]
+
+// Where the run was when the worker wrote a checkpoint (set on the worker thread, read once
+// the save's future is ready).
+struct SavedCheckpoint {
+  std::uint64_t step = 0;
+  double time = 0;
+};
 
 struct Viewer::Impl {
   GlfwWindow& window;
@@ -64,6 +72,7 @@ struct Viewer::Impl {
   bool rollingWindow = true;
   float rollingWindow_s = 0;  // 0: one revolution or a quarter of the run
   bool fixedChartAxis = true;
+  std::string errorTitle;    // the modal dialog's title ("Cannot open the scene" when empty)
   std::string errorMessage;  // shown in the modal dialog
   bool openErrorPopup = false;
   bool selectLoadsTab = false;
@@ -76,6 +85,14 @@ struct Viewer::Impl {
   std::string recordDir;
   long recordedFrames = 0;
   std::string outputError;
+
+  // Checkpoints (viewer_checkpoint.cpp).
+  char checkpointField[1024] = {0};
+  std::future<void> pendingSave;  // the worker writes between two steps
+  std::shared_ptr<SavedCheckpoint> savedAt;
+  std::string savingTo;
+  std::string checkpointStatus;
+  std::string checkpointError;
 
   // Load plots: body 0's wrench components, rebuilt when a snapshot arrives.
   std::array<std::vector<float>, 6> loadSeries;
@@ -97,7 +114,9 @@ struct Viewer::Impl {
   // Scenes (viewer_scenes.cpp).
   void scanScenes();
   void openScene(const std::string& path, bool run);
-  void install(BuildResult r, bool run);
+  // `initial`: a checkpoint's state (and `threads`, its thread count) instead of t = 0.
+  void install(BuildResult r, bool run, std::optional<State> initial = std::nullopt,
+               int threads = 0);
   bool atStart() const;
   void pollParameterBuild(double now);
   void drawScenePicker();
@@ -141,6 +160,13 @@ struct Viewer::Impl {
   // Teaching panel at the bottom of the column (viewer_teaching_panel.cpp).
   float teachingHeight(float windowHeight) const;
   void drawTeaching();
+
+  // Checkpoints: save the running scene, open one in its place (viewer_checkpoint.cpp).
+  std::string defaultCheckpointPath() const;
+  void saveCheckpoint();
+  void pollCheckpointSave();
+  void openCheckpoint(const std::string& path);
+  void drawCheckpoint();
 
   // Screenshots and recorded frames (viewer_output.cpp).
   void toggleRecording();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app/gui/viewer_impl.hpp"
 
@@ -19,6 +20,8 @@ const char* const kShortcuts[][2] = {
     {"r", "reset to t = 0"},
     {"c", "screenshot (PNG of the window)"},
     {"v", "record frames on / off"},
+    {"k", "save a checkpoint (Output tab's path)"},
+    {"o", "open the checkpoint at that path"},
     {"t", "teaching panel on / off"},
     {"f", "freeze / unfreeze the 3D view"},
     {"h", "this help"},
@@ -64,6 +67,16 @@ void Viewer::Impl::key(const InputEvent& e) {
       break;
     case 'v':
       toggleRecording();
+      break;
+    case 'k':
+      saveCheckpoint();
+      break;
+    case 'o':
+      if (checkpointField[0] == 0) {
+        std::snprintf(checkpointField, sizeof checkpointField, "%s",
+                      defaultCheckpointPath().c_str());
+      }
+      openCheckpoint(checkpointField);
       break;
     case 't':
       teaching = !teaching;

@@ -1,5 +1,5 @@
 // Output: screenshots of the window and recorded frames of the 3D view (PNG), and the Output
-// tab that sets their folder.
+// tab that sets their folder (and holds the checkpoint's controls, viewer_checkpoint.cpp).
 #include <imgui.h>
 
 #include <cstdio>
@@ -57,6 +57,8 @@ void Viewer::Impl::drawOutput() {
   ImGui::TextDisabled("Frames are the 3D view, one PNG per new simulation state.");
   if (!outputError.empty())
     ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "%s", outputError.c_str());
+  ImGui::Separator();
+  drawCheckpoint();
 }
 
 void Viewer::Impl::writeOutputs() {

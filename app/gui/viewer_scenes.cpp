@@ -35,6 +35,7 @@ void Viewer::Impl::openScene(const std::string& path, bool run) {
   BuildResult r = buildFromFile(path, options.overrides);
   if (!r.error.empty()) {
     std::snprintf(pathField, sizeof pathField, "%s", path.c_str());  // to fix and retry
+    errorTitle = "Cannot open the scene";
     errorMessage = r.error;
     openErrorPopup = true;
     std::fprintf(stderr, "%s\n", r.error.c_str());
@@ -55,7 +56,7 @@ void Viewer::Impl::openScene(const std::string& path, bool run) {
 
 // Replaces the opened scene; a rebuild of the same scene keeps the view options and camera
 // preset.
-void Viewer::Impl::install(BuildResult r, bool run) {
+void Viewer::Impl::install(BuildResult r, bool run, std::optional<State> initial, int threads) {
   const bool sameScene = session && session->scene.sourcePath == r.scene.sourcePath;
   session.reset();  // stops the old worker before its mailbox goes
   view.reset();
@@ -68,7 +69,8 @@ void Viewer::Impl::install(BuildResult r, bool run) {
   const GlRect rect = sceneRect();
   vo.width = std::max(16, rect.width);
   vo.height = std::max(16, rect.height);
-  session = std::make_unique<Session>(std::move(r.scene), std::move(r.model), run);
+  session = std::make_unique<Session>(std::move(r.scene), std::move(r.model), run,
+                                      std::move(initial), threads);
   vo.chartDuration_s = fixedChartAxis ? session->duration_s() : 0;
   std::vector<PanelMesh> meshes;
   for (const RigidBody& b : session->model->bodies) meshes.push_back(b.mesh);
@@ -79,6 +81,7 @@ void Viewer::Impl::install(BuildResult r, bool run) {
     meshes.clear();
     for (const RigidBody& b : session->model->bodies) meshes.push_back(b.mesh);
     view = std::make_unique<SceneView>(std::move(meshes), vo);
+    errorTitle = "Cannot open the scene";
     errorMessage = e.what();
     openErrorPopup = true;
   }
@@ -151,14 +154,17 @@ void Viewer::Impl::drawScenePicker() {
 }
 
 void Viewer::Impl::drawErrorDialog() {
+  // One dialog for every title: ImGui names a popup by its title, with the "###" part as id.
+  const std::string title =
+      (errorTitle.empty() ? std::string("Cannot open the scene") : errorTitle) + "###error";
   if (openErrorPopup) {
-    ImGui::OpenPopup("Cannot open the scene");
+    ImGui::OpenPopup(title.c_str());
     openErrorPopup = false;
   }
   const ImVec2 center(window.framebufferWidth() / 2.0f, window.framebufferHeight() / 2.0f);
   ImGui::SetNextWindowPos(center, ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(760, 600));
-  if (ImGui::BeginPopupModal("Cannot open the scene", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (ImGui::BeginPopupModal(title.c_str(), nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::PushTextWrapPos(ImGui::GetFontSize() * 44);
     ImGui::TextUnformatted(errorMessage.c_str());
     ImGui::PopTextWrapPos();

@@ -1,6 +1,8 @@
 #!/bin/bash
 # Keyboard smoke test under Xvfb with xdotool: space pauses, s steps once, space resumes, r
-# resets, c writes a screenshot; propice-gui's --log-status lines show the step counter.
+# resets, c writes a screenshot, k saves a checkpoint and o opens it (and refuses it once
+# damaged, keeping the scene); propice-gui's --log-status lines show the step counter.
+# KEYBOARD_TEST_SHOT=PNG: a picture of the screen with the damaged checkpoint's message.
 # Usage: keyboard_test.sh GUI SCENE OUTDIR
 set -u
 gui=$1 scene=$2 out=$3
@@ -76,6 +78,16 @@ press s
 wait_for "step=$((a + 3)) " || fail "three s did not give $((a + 3)) (got $(step))"
 echo "stepped to $(step)"
 
+# k saves a checkpoint of the paused run (to OUTDIR/checkpoint, the Output tab's default).
+saved=$(step)
+rm -f "$out/checkpoint"
+press k
+for _ in $(seq 50); do grep -q '^checkpoint saved ' "$log" && break; sleep 0.1; done
+grep -q "^checkpoint saved $out/checkpoint step=$saved\$" "$log" ||
+  fail "k saved no checkpoint at step $saved"
+[ -s "$out/checkpoint" ] || fail "the checkpoint file is missing"
+echo "checkpoint saved at step $saved"
+
 press space
 wait_for "state=running" || fail "space did not resume"
 sleep 1
@@ -92,6 +104,29 @@ for _ in $(seq 30); do grep -q '^screenshot ' "$log" && break; sleep 0.1; done
 grep -q '^screenshot ' "$log" || fail "c wrote no screenshot"
 shot=$(grep '^screenshot ' "$log" | tail -n 1 | cut -d' ' -f2-)
 [ -s "$shot" ] || fail "screenshot $shot is missing"
+# o opens it again in place of the reset scene: paused at the saved step.
+press o
+wait_for "state=paused step=$saved " || fail "o did not open the checkpoint at step $saved ($(step))"
+grep -q "^checkpoint opened $out/checkpoint step=$saved\$" "$log" || fail "no checkpoint opened line"
+echo "checkpoint opened at step $(step)"
+press space
+wait_for "state=running" || fail "the opened checkpoint does not run"
+press space
+wait_for "state=paused" || fail "space did not pause the opened checkpoint"
+sleep 0.5
+kept=$(step)
+[ "$kept" -gt "$saved" ] || fail "the opened checkpoint did not step on ($kept)"
+# A damaged checkpoint: the message, and the scene as it was.
+printf 'X' | dd of="$out/checkpoint" bs=1 seek=100 conv=notrunc 2> /dev/null
+press o
+for _ in $(seq 30); do grep -q '^error .*checksum' "$log" && break; sleep 0.1; done
+grep -q '^error .*checksum' "$log" || fail "a damaged checkpoint gave no error"
+sleep 0.5
+[ "$(step)" = "$kept" ] && [ "$(state)" = paused ] ||
+  fail "a damaged checkpoint changed the scene (state $(state), step $(step), was $kept)"
+echo "damaged checkpoint refused, the scene kept at step $kept"
+[ -z "${KEYBOARD_TEST_SHOT:-}" ] || import -window root "$KEYBOARD_TEST_SHOT"
+xdotool key --window "$window" Return
 press h
 kill -0 "$gui_pid" 2> /dev/null || fail "the GUI exited"
 grep -q "^command pause" "$log" && grep -q "^command step" "$log" && grep -q "^command run" "$log" \
