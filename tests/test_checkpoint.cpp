@@ -2,6 +2,7 @@
 // moment inside a fracture history and during a contact; a damaged, truncated or foreign
 // checkpoint is refused with a message, never half-read.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstring>
 #include <filesystem>
@@ -105,6 +106,21 @@ TEST(Checkpoint, ResumeOfCrushingIceInFloatIsBitIdentical) {
                                                          "crushed_friction = 0.3",
                                                          "friction = 0.1"),
       "crushing");
+}
+
+TEST(Checkpoint, ResumeAtTwoThreadsIsBitIdentical) {
+  // Both runs at two OpenMP threads: the force loops split the particles in fixed static
+  // blocks, and a reduction of two partial sums into 0 gives the same bits in either order of
+  // arrival, so a resumed run at the same count repeats the straight one.
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  expectResumeIsBitIdentical(
+      "precision = \"float\"\n" + test::miniMillingScene("compressive_strength = 5e6\n"
+                                                         "crushed_damping_ratio = 0.5\n"
+                                                         "crushed_friction = 0.3",
+                                                         "friction = 0.1"),
+      "two_threads");
+  omp_set_num_threads(before);
 }
 
 TEST(Checkpoint, DamagedTruncatedOrForeignIsRefused) {

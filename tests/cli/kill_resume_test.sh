@@ -3,11 +3,13 @@
 # same loads.csv as a run never stopped, byte for byte; after every kill each row of
 # loads.csv is whole. Also Ctrl-C (SIGINT) writes a checkpoint that resumes the same way, and
 # a killed run with frames and a VTU series resumes them with the same numbers and entries.
-# Usage: kill_resume_test.sh PROPICE SCENE OUTDIR [TRIALS]
+# THREADS (default 1) stepping threads for every run: a resume keeps the checkpoint's count, so
+# at 2 the forces of the resumed part must also be summed in the same order as the straight run's.
+# Usage: kill_resume_test.sh PROPICE SCENE OUTDIR [TRIALS] [THREADS]
 set -euo pipefail
-propice=$1 scene=$2 out=$3 trials=${4:-5}
+propice=$1 scene=$2 out=$3 trials=${4:-5} threads=${5:-1}
 rm -rf "$out" && mkdir -p "$out"
-run=(--threads 1 --quiet)
+run=(--threads "$threads" --quiet)
 
 whole_rows() {  # every line of loads.csv ends in a newline and has the header's columns
   python3 - "$1" <<'PY'
