@@ -22,6 +22,8 @@
 #include "core/physics/integrator.hpp"
 #include "core/physics/pmb_forces.hpp"
 #include "core/physics/pmb_row_pass.hpp"
+#include "core/run/cost_estimate.hpp"
+#include "core/run/probe_cache.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice::app {
@@ -214,10 +216,12 @@ int runBench(const BenchArgs& args) {
   if (!args.scene.empty()) problem = {args.scene, 0, "", false};
   std::vector<std::string> overrides = args.overrides;
   if (!args.precision.empty()) overrides.push_back("precision=" + args.precision);
+  const Scene scene = loadScene(problem.scene, overrides);
+  // Before the RSS baseline: the probe's blocks are not the problem's memory.
+  const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
   resetPeakRss();
   const long rssBefore = currentRssBytes();
   const auto tSetup = Clock::now();
-  const Scene scene = loadScene(problem.scene, overrides);
   const auto model = buildModel(scene);
   State state = makeInitialState(*model);
   const double setup = seconds(tSetup, Clock::now());
@@ -280,6 +284,13 @@ int runBench(const BenchArgs& args) {
     std::printf("partner-list rows on the same state: %.3f ms per call (%.2fx the stencil's)\n",
                 1e3 * rows, rows / fast);
   }
+  // The estimate a run of these steps would show, against what they took: the benchmark of
+  // the cost estimate (docs/performance.md, "The cost estimate").
+  RunSize size = runSizeOf(*model);
+  size.steps = static_cast<double>(steps);
+  const CostEstimate estimate = estimateCost(probe, size, stencil, threads);
+  std::printf("cost estimate (machine probe%s): %.3f ms per step; measured / estimated %.2f\n",
+              probe.fromCache ? ", cached" : "", 1e3 * estimate.step_s, perStep / estimate.step_s);
   std::printf(
       "peak RSS: %.1f MB, %.0f bytes/particle (%.0f bytes/particle above the %.1f MB "
       "before set-up)\n",
@@ -292,7 +303,9 @@ int runBench(const BenchArgs& args) {
           << " ms_per_step=" << 1e3 * perStep << " bond_updates_per_s=" << bonds / perStep
           << " kernel_ms=" << 1e3 * fast << " generic_kernel_ms=" << 1e3 * generic
           << " rows_kernel_ms=" << 1e3 * rows << " reference_kernel_ms=" << 1e3 * reference
-          << " bytes_per_particle=" << static_cast<double>(peak) / n;
+          << " bytes_per_particle=" << static_cast<double>(peak) / n
+          << " estimated_ms_per_step=" << 1e3 * estimate.step_s
+          << " measured_over_estimate=" << perStep / estimate.step_s;
 
   if (args.lammps) {
     if (problem.lammpsInput.empty()) {

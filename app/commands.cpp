@@ -15,8 +15,10 @@
 #include "app/signals.hpp"
 #include "app/windows_command.hpp"
 #include "core/base/errors.hpp"
+#include "core/run/probe_cache.hpp"
 #include "core/run/run_estimate.hpp"
 #include "core/run/run_summary.hpp"
+#include "core/run/stepping_plan.hpp"
 #ifdef PROPICE_WITH_RENDER
 #include "app/exporters.hpp"
 #include "app/study_command.hpp"
@@ -148,11 +150,15 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
     std::vector<std::string> overrides = runArgs->run.overrides;
     if (!runArgs->camera.empty()) overrides.push_back("output.camera=" + runArgs->camera);
     const Scene scene = loadScene(runArgs->run.scenePath, overrides);
-    // Before anything large is allocated: a scene that cannot fit is refused in a moment.
-    refuseUnfitRun(scene, estimateRun(scene), availableMemoryBytes(), runArgs->force);
-    const auto model = buildModel(scene);
-    installStopHandler();
     RunArgs args = *runArgs;
+    args.run.probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
+    // Before anything large is allocated: a scene that cannot fit is refused in a moment.
+    const RunEstimate estimate =
+        estimateRun(scene, requestedThreads(args.run.threads), &args.run.probe);
+    refuseUnfitRun(scene, estimate, availableMemoryBytes(), runArgs->force);
+    // The layout the probe finds faster for this size; runModel then picks the threads.
+    const auto model = buildModel(scene, estimate.layout);
+    installStopHandler();
     args.run.resumeOptions = resumeOptionsOf(args);
     return runWithOutputs(model, args, nullptr);
   });
@@ -171,6 +177,7 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
     const char* env = std::getenv("OMP_NUM_THREADS");
     args.run.threads = env && *env ? 0 : checkpoint.run.threads;
     args.run.resumeOptions = checkpoint.run.options;
+    args.run.probe = cachedProbe(probeKeyOf(checkpoint.model->scene), defaultProbeCacheOptions());
     if (!args.run.quiet) {
       std::fprintf(stderr, "resuming %s at step %llu, t = %.6g s\n", resumeDir->c_str(),
                    static_cast<unsigned long long>(checkpoint.state.step), checkpoint.state.time);
@@ -205,7 +212,8 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
   addSceneOptions(inspect, *inspectScene, *inspectOverrides);
   registry.add(inspect, [inspectScene, inspectOverrides] {
     const Scene scene = loadScene(*inspectScene, *inspectOverrides);
-    const RunEstimate estimate = estimateRun(scene);
+    const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
+    const RunEstimate estimate = estimateRun(scene, requestedThreads(0), &probe);
     const double available = availableMemoryBytes();
     const nlohmann::json estimateJson = runEstimateJson(estimate, available);
     try {
@@ -215,9 +223,16 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
       std::cout << estimateJson.dump(2) << "\n";
       throw;
     }
-    const auto model = buildModel(scene);
-    nlohmann::json figures = modelFigures(*model, steppingThreads(*model));
+    const auto model = buildModel(scene, estimate.layout);
+    // As `propice run` without outputs would step it: the model's layout, the threads the
+    // probe finds faster for its size.
+    const SteppingPlan plan =
+        planStepping(probe, runSizeOf(*model), requestedThreads(0), {}, model->bondLayout);
+    nlohmann::json figures = modelFigures(*model, plan.threads, steppingJson(plan, probe));
     figures.update(estimateJson);
+    // The built model's estimate (contact included), not the scene-only one.
+    figures["estimated_wall_time_s"] = plan.cost.expectedWallTime;
+    figures["estimate_threads"] = plan.threads;
     std::cout << figures.dump(2) << "\n";
     return 0;
   });

@@ -1,6 +1,7 @@
 // PNG/mp4 frames and VTU series as output-stage plug-ins of the batch run.
 #include "app/exporters.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -62,6 +63,22 @@ class FrameExporter final : public SnapshotExporter, public FrameExporterStatus 
   }
 
   void write(const Snapshot& snapshot) override { writeFrame(snapshot, overlay_); }
+  double timeOneOutput(const Snapshot& snapshot) override {
+    // The first render builds VTK's pipelines and compiles the shaders; the second costs
+    // what every later frame does.
+    const std::string path = (std::filesystem::path(frameDir_) / ".frame-cost.png").string();
+    double seconds = 0;
+    for (int k = 0; k < 2; ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      view_->update(snapshot, overlay_);
+      view_->render(*context_);
+      writer_.write(view_->renderWindow(), path);
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    return seconds;
+  }
   nlohmann::json progress() const override { return {{"frames", count_}}; }
   void resume(const nlohmann::json& progress) override {
     count_ = progress.value("frames", std::size_t{0});

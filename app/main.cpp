@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
   cli.add_option("--threads", threads,
                  "OpenMP threads (default: by model size, one per 200 k bonds, up to all cores)")
       ->check(CLI::Range(1, 1024));
+  bool noProbeCache = false;
+  cli.add_flag("--no-probe-cache", noProbeCache,
+               "time this machine again instead of reading the cached probe "
+               "(PROPICE_NO_PROBE_CACHE=1 does the same)");
   propice::app::CommandRegistry registry;
   propice::app::registerCommands(cli, registry);
   try {
@@ -35,6 +39,8 @@ int main(int argc, char** argv) {
     // and the simulation worker's thread, which reads the request from here
     setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
   }
+  // Read where the probe's cache options are made (core/run/probe_cache.hpp).
+  if (noProbeCache) setenv("PROPICE_NO_PROBE_CACHE", "1", 1);
   try {
     return registry.runSelected();
   } catch (const propice::InputError& e) {

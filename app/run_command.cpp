@@ -18,19 +18,25 @@
 #include "core/run/load_csv.hpp"
 #include "core/run/run_estimate.hpp"
 #include "core/run/run_summary.hpp"
+#include "core/run/snapshot_builder.hpp"
+#include "core/run/stepping_plan.hpp"
 #include "core/run/worker.hpp"
 
 namespace propice::app {
 
-void printCostEstimate(const Model& model, int threads) {
-  const CostEstimate c = estimateCost(model, threads);
-  std::fprintf(stderr,
-               "%s: %zu particles, %zu bonds, dt = %.3g s (bound %.3g s), %ld steps, "
-               "%.3g bond updates\n"
-               "  expected wall time about %s on %d thread%s (at %.2g bond updates/s)\n",
-               model.scene.name.c_str(), c.particles, c.bonds, c.dt, model.time.stableBound,
-               c.steps, c.bondUpdates, formatDuration(c.expectedWallTime).c_str(), threads,
-               threads == 1 ? "" : "s", c.assumedRate);
+void printCostEstimate(const Model& model, const SteppingPlan& plan) {
+  const CostEstimate& c = plan.cost;
+  const int threads = plan.threads;
+  std::fprintf(
+      stderr,
+      "%s: %zu particles, %zu bonds, dt = %.3g s (bound %.3g s), %.0f steps, "
+      "%.3g bond updates\n"
+      "  expected wall time about %s on %d thread%s (%s, %.2g bond updates/s%s)\n"
+      "  %s\n",
+      model.scene.name.c_str(), model.particleCount(), model.bonds.size(), c.dt,
+      model.time.stableBound, c.steps, c.bondUpdates, formatDuration(c.expectedWallTime).c_str(),
+      threads, threads == 1 ? "" : "s", layoutName(c.stencil), c.assumedRate,
+      c.output_s > 0 ? (", frames " + formatDuration(c.output_s)).c_str() : "", plan.why.c_str());
   const double available = availableMemoryBytes();
   std::fprintf(stderr, "  memory about %s (estimate from the scene) of %s available\n",
                formatBytes(estimateRun(model.scene, threads).memoryBytes).c_str(),
@@ -55,9 +61,7 @@ std::string checkpointPath(const std::string& outDir) {
 int runModel(const std::shared_ptr<const Model>& model, const RunOptions& options,
              std::vector<std::unique_ptr<SnapshotExporter>>& exporters, RunResult* result,
              Checkpoint* resume) {
-  const int threads = steppingThreads(*model, options.threads);
   std::filesystem::create_directories(options.outDir);
-  if (!options.quiet) printCostEstimate(*model, threads);
 
   State initial = resume ? std::move(resume->state) : makeInitialState(*model);
   // A resumed run's loads.csv is its history so far, then the rows it adds.
@@ -73,6 +77,27 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
     const double i = e->interval();
     if (i > 0) publishEvery = publishEvery > 0 ? std::min(publishEvery, i) : i;
   }
+  // The thread count, from the probe and the outputs' measured cost: a renderer that needs a
+  // core of its own can make one thread faster than two. The layout is the model's.
+  RunSize size = runSizeOf(*model);
+  size.steps = std::max(0.0, size.steps - static_cast<double>(initial.step));
+  OutputLoad outputs;
+  if (!exporters.empty()) {
+    const Snapshot first = makeSnapshot(*model, initial, RunStats{});
+    const double simulated = size.steps * model->time.dt;
+    for (const auto& e : exporters) {
+      const double cost = e->timeOneOutput(first);
+      if (cost <= 0 || e->interval() <= 0) continue;
+      const double count = std::floor(simulated / e->interval()) + 1;
+      outputs.perOutput_s =
+          (outputs.perOutput_s * outputs.outputs + cost * count) / (outputs.outputs + count);
+      outputs.outputs += count;
+    }
+  }
+  const SteppingPlan plan = planStepping(options.probe, size, requestedThreads(options.threads),
+                                         outputs, model->bondLayout);
+  const int threads = plan.threads;
+  if (!options.quiet) printCostEstimate(*model, plan);
   // A resumed run's exporters go on with the numbers and cadence they had.
   std::vector<double> nextDue(exporters.size(), 0.0);
   const nlohmann::json saved =
@@ -170,6 +195,7 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
   RunTiming timing;
   timing.wall_s = wall;
   timing.threads = threads;
+  timing.stepping = steppingJson(plan, options.probe);
   timing.complete = !worker.stoppedEarly();
   if (!timing.complete) {
     timing.note = "interrupted at step " + std::to_string(state.step) + " of " +

@@ -8,6 +8,8 @@
 #include "app/snapshot_exporter.hpp"
 #include "core/model/model.hpp"
 #include "core/run/checkpoint.hpp"
+#include "core/run/machine_probe.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice::app {
 
@@ -15,7 +17,8 @@ struct RunOptions {
   std::string scenePath;
   std::string outDir = "out";
   std::vector<std::string> overrides;
-  int threads = 0;  // stepping threads; 0: steppingThreads' choice
+  int threads = 0;     // stepping threads; 0: the stepping plan's choice
+  ProbeFigures probe;  // the machine probe's figures for the scene, for the plan and estimate
   bool quiet = false;
   // Wall seconds between checkpoints (OUT/checkpoint); 0: only when stopped by Ctrl-C.
   double checkpointEvery_s = 0;
@@ -38,7 +41,8 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
 // OUT/checkpoint: where a run writes its checkpoint and `propice resume OUT` reads it.
 std::string checkpointPath(const std::string& outDir);
 
-// Prints the pre-run estimate (particles, bonds, dt, steps, expected wall time).
-void printCostEstimate(const Model& model, int threads);
+// Prints the pre-run estimate (particles, bonds, dt, steps, expected wall time) and why the
+// plan chose its layout and threads.
+void printCostEstimate(const Model& model, const SteppingPlan& plan);
 
 }  // namespace propice::app

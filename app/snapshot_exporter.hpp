@@ -23,6 +23,12 @@ class SnapshotExporter {
   // the run's checkpoint; resume() is called after begin(), before the first write().
   virtual nlohmann::json progress() const { return nlohmann::json::object(); }
   virtual void resume(const nlohmann::json& progress) { (void)progress; }
+  // Makes one output of `snapshot` and throws it away, after begin(): its wall time [s] is
+  // what each output adds to the run's cost estimate. 0: not measured.
+  virtual double timeOneOutput(const Snapshot& snapshot) {
+    (void)snapshot;
+    return 0;
+  }
 };
 
 }  // namespace propice::app

@@ -2,6 +2,8 @@
 // contact detection, horizon factor), each writing CSV tables and PNG charts to --out.
 #include "app/study_command.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,8 @@
 #include "core/analysis/study.hpp"
 #include "core/base/csv_text.hpp"
 #include "core/base/errors.hpp"
+#include "core/run/probe_cache.hpp"
+#include "core/run/run_estimate.hpp"
 #include "core/run/snapshot_builder.hpp"
 #include "render/charts.hpp"
 #include "render/offscreen_context.hpp"
@@ -221,6 +225,27 @@ int runConvergence(const ConvergenceArgs& args) {
   fs::create_directories(args.out);
   std::fprintf(stderr, "study convergence: %s, %zu variants x %d histories\n",
                study.baseScene().name.c_str(), study.variants().size(), study.histories());
+  // The cost estimate of each variant, as `propice run` would show it; the study steps on
+  // the calling thread's OpenMP threads (all cores unless --threads), with the stencil where
+  // it applies (runToEnd builds with BondLayout::Best).
+  std::vector<double> estimated;
+  double estimatedTotal = 0;
+  for (const StudyVariant& v : study.variants()) {
+    std::vector<std::string> overrides = args.overrides;
+    for (const std::string& o : v.overrides()) overrides.push_back(o);
+    try {
+      const Scene scene = loadScene(args.scene, overrides);
+      const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
+      const RunSize size = runSizeOf(estimateRun(scene));
+      estimated.push_back(
+          estimateCost(probe, size, size.stencilPossible, omp_get_max_threads()).expectedWallTime);
+    } catch (const InputError&) {
+      estimated.push_back(0);  // the variant fails when it runs, and says why then
+    }
+    estimatedTotal += estimated.back() * study.histories();
+  }
+  std::fprintf(stderr, "  expected stepping time about %s (cost estimate, machine probe)\n",
+               formatDuration(estimatedTotal).c_str());
   study.run([&](std::size_t i, std::size_t n, const VariantResult& r) {
     if (!r.failure.empty()) {
       std::fprintf(stderr, "[%zu/%zu] %s: failed: %s\n", i + 1, n, r.variant.label().c_str(),
@@ -232,10 +257,12 @@ int runConvergence(const ConvergenceArgs& args) {
       metrics += " " + study.metricNames()[k] + " " + fmt(r.metrics[k], 4);
     }
     std::fprintf(
-        stderr, "[%zu/%zu] %s%s: %zu particles, %zu bonds, %ld steps, %s;%s\n", i + 1, n,
-        r.variant.label().c_str(),
+        stderr, "[%zu/%zu] %s%s: %zu particles, %zu bonds, %ld steps, %s (estimated %s);%s\n",
+        i + 1, n, r.variant.label().c_str(),
         study.histories() > 1 ? (" history " + std::to_string(i % study.histories())).c_str() : "",
-        r.particles, r.bonds, r.steps, formatDuration(r.wall_s).c_str(), metrics.c_str());
+        r.particles, r.bonds, r.steps, formatDuration(r.wall_s).c_str(),
+        formatDuration(estimated[i / static_cast<std::size_t>(study.histories())]).c_str(),
+        metrics.c_str());
   });
   const fs::path csv = fs::path(args.out) / "study.csv";
   study.writeCsv(csv.string());

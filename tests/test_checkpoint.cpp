@@ -44,8 +44,9 @@ void expectSameLoads(const std::vector<LoadSample>& a, const std::vector<LoadSam
 
 // Runs `toml` to its end twice: straight through, and stopped at the first step at which a
 // blade is in contact while bonds are breaking, checkpointed, read back and continued.
-void expectResumeIsBitIdentical(const std::string& toml, const std::string& name) {
-  const auto model = test::modelFromToml(toml);
+void expectResumeIsBitIdentical(const std::string& toml, const std::string& name,
+                                BondLayout layout = BondLayout::Best) {
+  const auto model = test::modelFromToml(toml, {}, layout);
   State straight = makeInitialState(*model);
   State stopped = makeInitialState(*model);
   std::uint64_t stopAt = 0;
@@ -63,6 +64,8 @@ void expectResumeIsBitIdentical(const std::string& toml, const std::string& name
   writeCheckpoint(path, *model, stopped, {});
   Checkpoint resumed = readCheckpoint(path);
   EXPECT_EQ(resumed.state.step, stopAt);
+  EXPECT_EQ(resumed.model->bondLayout, layout);  // the walk the run started with
+  EXPECT_EQ(resumed.run.layout, layout);
   while (static_cast<long>(resumed.state.step) < model->time.steps) {
     step(*resumed.model, resumed.state);
   }
@@ -95,6 +98,12 @@ std::string refusal(const std::string& path) {
 
 TEST(Checkpoint, ResumeInsideFractureAndContactIsBitIdentical) {
   expectResumeIsBitIdentical(test::miniMillingScene(""), "elastic_brittle");
+}
+
+TEST(Checkpoint, ResumeKeepsTheRowsTheProbeChose) {
+  // The machine probe may choose the rows where the stencil is possible; the resumed run
+  // walks them too, or its forces would be summed in another order.
+  expectResumeIsBitIdentical(test::miniMillingScene(""), "rows", BondLayout::Rows);
 }
 
 TEST(Checkpoint, ResumeOfCrushingIceInFloatIsBitIdentical) {

@@ -7,6 +7,7 @@
 #include "core/base/errors.hpp"
 #include "core/model/state.hpp"
 #include "core/run/run_estimate.hpp"
+#include "probe_test_support.hpp"
 #include "test_support.hpp"
 
 using namespace propice;
@@ -128,7 +129,8 @@ TEST(RunEstimate, RefusesMoreParticlesThanAModelHoldsEvenWithForce) {
 
 TEST(RunEstimate, RefusesARunOfYearsNamingTheStepCount) {
   const Scene scene = sceneOf(kPlate, {"time.steps=1000000000000"});
-  const RunEstimate e = estimateRun(scene, 1);
+  const ProbeFigures probe = test::fakeProbeFigures(1e-8, 2e-8, 1e-4, 3e-4);
+  const RunEstimate e = estimateRun(scene, 1, &probe);
   EXPECT_GT(e.expectedWallTime_s, kLongestRunWithoutForce_s);
   const std::string m = refusal(scene, e, 1e20, false);
   EXPECT_NE(m.find("time.steps"), std::string::npos) << m;

@@ -10,9 +10,10 @@
 namespace propice::test {
 
 inline std::shared_ptr<const Model> modelFromToml(const std::string& toml,
-                                                  const std::vector<std::string>& overrides = {}) {
+                                                  const std::vector<std::string>& overrides = {},
+                                                  BondLayout layout = BondLayout::Best) {
   return buildModel(
-      parseScene(toml, std::string(PROPICE_SOURCE_DIR) + "/tests/inline.toml", overrides));
+      parseScene(toml, std::string(PROPICE_SOURCE_DIR) + "/tests/inline.toml", overrides), layout);
 }
 
 // A small milling scene: the default propeller, spun ten times faster (150 rev/s) so that a

@@ -2,7 +2,9 @@
 #include "app/gui/scene_session.hpp"
 
 #include "core/base/errors.hpp"
+#include "core/run/probe_cache.hpp"
 #include "core/run/run_estimate.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice::gui {
 
@@ -16,10 +18,12 @@ BuildResult buildFromFile(const std::string& path, const std::vector<std::string
   BuildResult r;
   try {
     r.scene = loadScene(path, overrides);
+    r.probe = cachedProbe(probeKeyOf(r.scene), defaultProbeCacheOptions());
     // As the batch tool, before anything large is allocated (a dx typed in the parameter
     // editor can ask for terabytes); the GUI's runs go on past their end, so no time bound.
-    refuseWhatCannotFit(r.scene, estimateRun(r.scene), availableMemoryBytes(), false);
-    r.model = buildModel(r.scene);
+    const RunEstimate estimate = estimateRun(r.scene, requestedThreads(0), &r.probe);
+    refuseWhatCannotFit(r.scene, estimate, availableMemoryBytes(), false);
+    r.model = buildModel(r.scene, estimate.layout);
   } catch (const InputError& e) {
     r.error = e.what();
   } catch (const std::exception& e) {
@@ -28,12 +32,15 @@ BuildResult buildFromFile(const std::string& path, const std::vector<std::string
   return r;
 }
 
-Session::Session(Scene s, std::shared_ptr<const Model> m, bool run)
+Session::Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& probe, bool run)
     : scene(std::move(s)), model(std::move(m)) {
-  // As the batch tool: OMP_NUM_THREADS when set, else by model size (a small scene steps
-  // on one thread and leaves the other core to the renderer).
-  threads = steppingThreads(*model);
-  cost = estimateCost(*model, threads);
+  // As the batch tool: OMP_NUM_THREADS when set, else the thread count the probe finds
+  // faster for this model.
+  const SteppingPlan plan =
+      planStepping(probe, runSizeOf(*model), requestedThreads(0), {}, model->bondLayout);
+  threads = plan.threads;
+  cost = plan.cost;
+  why = plan.why;
   memoryEstimate_bytes = estimateRun(scene, threads).memoryBytes;
   WorkerOptions wo;
   wo.threads = threads;

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "core/model/model.hpp"
+#include "core/run/cost_estimate.hpp"
+#include "core/run/machine_probe.hpp"
 #include "core/run/snapshot_channel.hpp"
 #include "core/run/worker.hpp"
 #include "core/scene/scene.hpp"
@@ -15,11 +17,13 @@ namespace propice::gui {
 struct BuildResult {
   Scene scene;
   std::shared_ptr<const Model> model;
-  std::string error;  // non-empty: the InputError message (what the batch tool prints)
+  ProbeFigures probe;  // the machine probe's figures for the scene (cached after the first)
+  std::string error;   // non-empty: the InputError message (what the batch tool prints)
 };
 
-// Loads and builds a scene; errors come back in BuildResult::error, never as exceptions (it
-// also runs on a background thread for parameter edits).
+// Loads and builds a scene, with the bond layout the machine probe finds faster for it;
+// errors come back in BuildResult::error, never as exceptions (it also runs on a background
+// thread for parameter edits).
 BuildResult buildFromFile(const std::string& path, const std::vector<std::string>& overrides);
 
 // The mailbox must outlive the worker that publishes into it: members are destroyed in
@@ -27,14 +31,16 @@ BuildResult buildFromFile(const std::string& path, const std::vector<std::string
 struct Session {
   Scene scene;
   std::shared_ptr<const Model> model;
-  CostEstimate cost;
+  CostEstimate cost;                // core/run/cost_estimate.hpp, at the plan's choice
+  std::string why;                  // why the plan chose its layout and threads
   double memoryEstimate_bytes = 0;  // core/run/run_estimate.hpp, from the scene
   int threads = 1;
   LatestSnapshot mailbox;
   std::unique_ptr<SimulationWorker> worker;
 
-  // Starts the worker, running at once when `run`.
-  Session(Scene s, std::shared_ptr<const Model> m, bool run);
+  // Starts the worker, on the threads the probe's figures find faster, running at once when
+  // `run`.
+  Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& probe, bool run);
   double duration_s() const { return model->time.dt * static_cast<double>(model->time.steps); }
   double rotationRate() const {
     return scene.bodies.empty() ? 0.0 : scene.bodies.front().rotationRate;

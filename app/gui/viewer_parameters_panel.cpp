@@ -10,6 +10,7 @@
 #include "app/gui/imgui_widgets.hpp"
 #include "app/gui/viewer_impl.hpp"
 #include "core/run/run_estimate.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice::gui {
 
@@ -97,8 +98,11 @@ void Viewer::Impl::drawCost() {
     }
     ImGui::EndTable();
   }
-  ImGui::TextDisabled("at %s bond updates/s (%d threads)", count(c.assumedRate).c_str(),
-                      session->threads);
+  ImGui::TextDisabled("at %s bond updates/s (%d thread%s, %s)", count(c.assumedRate).c_str(),
+                      session->threads, session->threads == 1 ? "" : "s", layoutName(c.stencil));
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("%s", session->why.c_str());
+  ImGui::PopTextWrapPos();
 }
 
 }  // namespace propice::gui

@@ -68,7 +68,7 @@ void Viewer::Impl::install(BuildResult r, bool run) {
   const GlRect rect = sceneRect();
   vo.width = std::max(16, rect.width);
   vo.height = std::max(16, rect.height);
-  session = std::make_unique<Session>(std::move(r.scene), std::move(r.model), run);
+  session = std::make_unique<Session>(std::move(r.scene), std::move(r.model), r.probe, run);
   vo.chartDuration_s = fixedChartAxis ? session->duration_s() : 0;
   std::vector<PanelMesh> meshes;
   for (const RigidBody& b : session->model->bodies) meshes.push_back(b.mesh);

@@ -157,9 +157,10 @@ double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::s
   return dt;
 }
 
-std::shared_ptr<const Model> buildModel(const Scene& scene) {
+std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout) {
   auto model = std::make_shared<Model>();
   model->scene = scene;
+  model->bondLayout = layout;
   model->material = makeMaterial(scene.ice);
   const PmbMaterial& mat = model->material;
   model->reference = makeLattice(scene.ice);
@@ -249,18 +250,6 @@ int steppingThreadsFor(std::size_t bonds, int requested) {
   const auto wanted = static_cast<int>(
       std::min<std::size_t>(1024, (bonds + kBondsPerThread - 1) / kBondsPerThread));
   return std::clamp(wanted, 1, std::max(1, available));
-}
-
-CostEstimate estimateCost(const Model& model, int threads) {
-  CostEstimate c;
-  c.particles = model.particleCount();
-  c.bonds = model.bonds.size();
-  c.dt = model.time.dt;
-  c.steps = model.time.steps;
-  c.bondUpdates = static_cast<double>(c.bonds) * static_cast<double>(c.steps);
-  c.assumedRate = kBondUpdatesPerSecondPerThread * std::max(1, threads);
-  c.expectedWallTime = c.bondUpdates / c.assumedRate;
-  return c;
 }
 
 }  // namespace propice

@@ -9,6 +9,7 @@
 #include "core/bodies/rigid_body.hpp"
 #include "core/ice/bonds.hpp"
 #include "core/ice/material.hpp"
+#include "core/model/bond_layout.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice {
@@ -42,6 +43,9 @@ struct Model {
   // the auto domain lets them out at its cut faces instead: it then models a larger floe,
   // not this block (docs/model-no-more.md, "Comparing like with like").
   std::vector<std::string> removedFaces;
+  // How the fast kernel walks the bonds (computeForces): fixed for the model's life, so that
+  // every step and a resumed run sum the forces in the same order.
+  BondLayout bondLayout = BondLayout::Best;
 
   std::size_t particleCount() const { return reference.size(); }
 };
@@ -57,8 +61,9 @@ std::vector<std::string> removedReflectingFaces(const Model& model);
 double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles);
 
 // Builds and validates the model; throws InputError naming the scene key at fault (dt above
-// the bound, a body overlapping the ice at t = 0, ...).
-std::shared_ptr<const Model> buildModel(const Scene& scene);
+// the bound, a body overlapping the ice at t = 0, ...). `layout`: how its bonds are walked
+// (the run's choice, core/run/stepping_plan.hpp, or a checkpoint's).
+std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout = BondLayout::Best);
 
 // The OpenMP threads to step `model` with: `requested` when > 0, else OMP_NUM_THREADS's
 // count when that is set (the user's choice; `propice --threads N` sets it), else one thread
@@ -70,23 +75,5 @@ constexpr std::size_t kBondsPerThread = 200000;
 int steppingThreads(const Model& model, int requested = 0);
 // The same for a model of `bonds` stored bonds that is not built yet.
 int steppingThreadsFor(std::size_t bonds, int requested = 0);
-
-// Stored-bond updates per second per thread for whole steps (bonds, contact, integration)
-// on the reference machine (2-core Debian 12 VM): one revolution of the default milling
-// scene, 172 k bonds x 45,042 steps = 7.8e9 updates in 23.7 s on 1 thread in double with
-// the lattice stencil (30 s with the partner-list rows; docs/performance.md).
-constexpr double kBondUpdatesPerSecondPerThread = 3.2e8;
-
-// The cost a run will have, shown before it starts.
-struct CostEstimate {
-  std::size_t particles = 0;
-  std::size_t bonds = 0;
-  double dt = 0;
-  long steps = 0;
-  double bondUpdates = 0;       // bonds * steps
-  double expectedWallTime = 0;  // [s] at `assumedRate`
-  double assumedRate = 0;       // bond updates per second assumed for this machine
-};
-CostEstimate estimateCost(const Model& model, int threads);
 
 }  // namespace propice

@@ -221,7 +221,8 @@ Vec3 heldForceSum(const Model& model, const State& state) {
 }
 
 Vec3 computeForces(const Model& model, State& state) {
-  return computeForcesFast(model, state, model.scene.precision);
+  return computeForcesFast(model, state, model.scene.precision, RowPassChoice::Best,
+                           model.bondLayout);
 }
 
 }  // namespace propice

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/model/bond_layout.hpp"
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
 #include "core/physics/unbonded_pairs.hpp"
@@ -34,7 +35,6 @@ Vec3 computeForcesReference(const Model& model, State& state);
 // `layout` picks how bonds are walked: the lattice stencil (core/physics/stencil_bond_loop.hpp)
 // wherever the model's bonds are one, else the partner-list rows; or the rows always.
 enum class RowPassChoice { Best, Generic };
-enum class BondLayout { Best, Rows };
 Vec3 computeForcesFast(const Model& model, State& state, Precision precision,
                        RowPassChoice rowPass = RowPassChoice::Best,
                        BondLayout layout = BondLayout::Best);

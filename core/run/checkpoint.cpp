@@ -28,7 +28,7 @@ namespace {
 
 constexpr char kMagic[] = "PROPICE CHECKPOINT\n";
 constexpr std::size_t kMagicBytes = sizeof kMagic - 1;
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;  // 2: the bond layout after the thread count
 constexpr std::size_t kTrailerBytes = 2 * sizeof(std::uint64_t);
 
 std::uint64_t fnv1a(const unsigned char* data, std::size_t n, std::uint64_t h) {
@@ -275,6 +275,7 @@ void writeCheckpoint(const std::string& path, const Model& model, const State& s
   w.field(model.scene.sourcePath);
   w.field(model.scene.tomlText);
   w.field(std::int32_t{run.threads});
+  w.field(std::int32_t{model.bondLayout == BondLayout::Rows ? 1 : 0});
   w.field(run.options.dump());
   writeState(w, state);
   const std::uint64_t length = w.bytes.size();
@@ -345,13 +346,16 @@ Checkpoint readCheckpoint(const std::string& path) {
   const auto sceneToml = r.value<std::string>();
   Checkpoint c;
   c.run.threads = r.value<std::int32_t>();
+  const auto layout = r.value<std::int32_t>();
+  if (layout != 0 && layout != 1) damaged(path, "the checkpoint's bond layout is damaged");
+  c.run.layout = layout == 1 ? BondLayout::Rows : BondLayout::Best;
   try {
     c.run.options = nlohmann::json::parse(r.value<std::string>());
   } catch (const nlohmann::json::exception&) {
     damaged(path, "the checkpoint's run options are damaged");
   }
   // The scene as run, read as its own file was (relative geometry paths from its folder).
-  c.model = buildModel(parseScene(sceneToml, scenePath));
+  c.model = buildModel(parseScene(sceneToml, scenePath), c.run.layout);
   c.state = makeInitialState(*c.model);
   readState(r, *c.model, c.state, path);
   if (r.at() != trailer) damaged(path, "the checkpoint has bytes past its state");

@@ -18,6 +18,10 @@ std::string propiceVersion();
 // How the run was started, for resuming it the same way.
 struct CheckpointRun {
   int threads = 1;  // stepping threads: the same count sums forces in the same order
+  // How the bonds were walked (the machine probe's choice at the start; written from the
+  // Model's): the stencil and the rows sum the forces in different orders, so the resumed
+  // run keeps it.
+  BondLayout layout = BondLayout::Best;
   // The front end's own settings (outputs, cadences, wall time so far), kept as they are.
   nlohmann::json options = nlohmann::json::object();
 };
@@ -28,7 +32,7 @@ void writeCheckpoint(const std::string& path, const Model& model, const State& s
                      const CheckpointRun& run);
 
 struct Checkpoint {
-  std::shared_ptr<const Model> model;  // built again from the scene as run
+  std::shared_ptr<const Model> model;  // built again from the scene as run, with run.layout
   State state;
   CheckpointRun run;
 };

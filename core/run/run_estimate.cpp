@@ -19,6 +19,7 @@
 #include "core/model/state.hpp"
 #include "core/physics/pmb_forces.hpp"
 #include "core/run/snapshot.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice {
 
@@ -121,7 +122,7 @@ constexpr double kProcessBaseBytes = 80e6;
 
 }  // namespace
 
-RunEstimate estimateRun(const Scene& scene, int threads) {
+RunEstimate estimateRun(const Scene& scene, int threads, const ProbeFigures* figures) {
   const IceSpec& ice = scene.ice;
   const PmbMaterial mat = makeMaterial(ice);
   RunEstimate e;
@@ -149,10 +150,27 @@ RunEstimate estimateRun(const Scene& scene, int threads) {
   e.dt_s = scene.time.dt ? *scene.time.dt : scene.time.safetyFactor * bound;
   e.steps = scene.time.steps ? static_cast<double>(*scene.time.steps)
                              : std::ceil(*scene.time.duration / e.dt_s - 1e-9);
-  const double bondsForThreads = std::min(e.bonds, 1e18);
-  e.threads = steppingThreadsFor(static_cast<std::size_t>(bondsForThreads), threads);
-  e.expectedWallTime_s = e.bonds * e.steps / (kBondUpdatesPerSecondPerThread * e.threads);
+  e.stencilPossible = !mat.crushes();
+  if (figures) {
+    const SteppingPlan plan = planStepping(*figures, runSizeOf(e), threads);
+    e.threads = plan.threads;
+    e.layout = plan.layout;
+    e.expectedWallTime_s = plan.cost.expectedWallTime;
+  } else {
+    const double bondsForThreads = std::min(e.bonds, 1e18);
+    e.threads = steppingThreadsFor(static_cast<std::size_t>(bondsForThreads), threads);
+  }
   return e;
+}
+
+RunSize runSizeOf(const RunEstimate& e) {
+  RunSize s;
+  s.particles = e.particles;
+  s.bonds = e.bonds;
+  s.steps = e.steps;
+  s.dt = e.dt_s;
+  s.stencilPossible = e.stencilPossible;
+  return s;
 }
 
 double availableMemoryBytes() {

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/run/cost_estimate.hpp"
+#include "core/run/machine_probe.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice {
@@ -21,12 +23,19 @@ struct RunEstimate {
   double memoryBytes = 0;  // peak resident memory the run is expected to need
   double dt_s = 0;         // the step the model will use (from an interior particle's bound)
   double steps = 0;
-  double expectedWallTime_s = 0;  // at kBondUpdatesPerSecondPerThread
+  bool stencilPossible = false;   // the ice does not crush, so the stencil can walk its bonds
+  double expectedWallTime_s = 0;  // estimateCost's, at the plan's choice; 0 without figures
   int threads = 1;
+  BondLayout layout = BondLayout::Best;  // the plan's layout for this size (with figures)
 };
 
-// `threads`: the stepping threads asked for (0: steppingThreads' rule on the estimated bonds).
-RunEstimate estimateRun(const Scene& scene, int threads = 0);
+// `threads`: the stepping threads asked for (0: the plan's choice, core/run/stepping_plan.hpp,
+// or without `figures` steppingThreads' rule on the estimated bonds). Without the probe's
+// `figures` the wall time is not estimated (memory alone).
+RunEstimate estimateRun(const Scene& scene, int threads = 0, const ProbeFigures* figures = nullptr);
+// The estimate's counts as the cost estimate takes them (no contact candidates: no bodies
+// are built yet).
+RunSize runSizeOf(const RunEstimate& estimate);
 
 // Memory the process may still take: MemAvailable (/proc/meminfo; elsewhere the free pages
 // sysconf reports), lowered to the address-space limit (ulimit -v) when one is set [bytes].

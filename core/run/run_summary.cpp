@@ -110,8 +110,7 @@ double momentumResidual(const Model& model, const State& state) {
   return (change - external).norm() / scale;
 }
 
-nlohmann::json modelFigures(const Model& model, int threads) {
-  const CostEstimate cost = estimateCost(model, threads);
+nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::json& stepping) {
   nlohmann::json j;
   j["scene"] = model.scene.name;
   j["particles"] = model.particleCount();
@@ -132,8 +131,12 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   j["bonds_per_particle"] =
       2.0 * model.bonds.size() / std::max<std::size_t>(1, model.particleCount());
   std::string whyNot;
-  j["bond_loop"] = usesLatticeStencil(model, &whyNot) ? std::string("lattice stencil")
-                                                      : "partner-list rows (" + whyNot + ")";
+  if (model.bondLayout == BondLayout::Rows) {
+    j["bond_loop"] = "partner-list rows (the faster layout here, see stepping.why)";
+  } else {
+    j["bond_loop"] = usesLatticeStencil(model, &whyNot) ? std::string("lattice stencil")
+                                                        : "partner-list rows (" + whyNot + ")";
+  }
   std::size_t held = 0;
   for (auto h : model.held) held += h;
   j["held_particles"] = held;
@@ -154,9 +157,13 @@ nlohmann::json modelFigures(const Model& model, int threads) {
   j["dt_s"] = model.time.dt;
   j["steps"] = model.time.steps;
   j["simulated_time_s"] = model.time.dt * static_cast<double>(model.time.steps);
-  j["bond_updates"] = cost.bondUpdates;
-  j["estimated_wall_time_s"] = cost.expectedWallTime;
+  j["bond_updates"] =
+      static_cast<double>(model.bonds.size()) * static_cast<double>(model.time.steps);
   j["threads"] = threads;
+  if (stepping.is_object()) {
+    j["estimated_wall_time_s"] = stepping.value("estimated_wall_time_s", 0.0);
+    j["stepping"] = stepping;
+  }
   nlohmann::json bodies = nlohmann::json::array();
   for (const RigidBody& b : model.bodies) {
     nlohmann::json jb;
@@ -189,7 +196,7 @@ nlohmann::json modelFigures(const Model& model, int threads) {
 }
 
 nlohmann::json runSummary(const Model& model, const State& state, const RunTiming& timing) {
-  nlohmann::json j = modelFigures(model, timing.threads);
+  nlohmann::json j = modelFigures(model, timing.threads, timing.stepping);
   j["scene_as_run"] = model.scene.tomlText;
   j["scene_file"] = model.scene.sourcePath;
   j["complete"] = timing.complete;

@@ -14,13 +14,19 @@ struct RunTiming {
   int threads = 1;
   bool complete = true;  // false when interrupted
   std::string note;      // why it is incomplete
+  // The stepping plan and the probe's figures behind it (steppingJson,
+  // core/run/stepping_plan.hpp), with its estimate; null when the run had none.
+  nlohmann::json stepping;
 };
 
 // Statistics of one body's total load over the history: mean and peak of each component,
 // where peak is the value of largest magnitude (sign kept).
 nlohmann::json loadStatistics(const State& state, std::size_t body);
 
-nlohmann::json modelFigures(const Model& model, int threads);
+// `stepping`: steppingJson of the run's plan (its layout, threads, estimate and the probe's
+// figures), or null.
+nlohmann::json modelFigures(const Model& model, int threads,
+                            const nlohmann::json& stepping = nlohmann::json());
 nlohmann::json runSummary(const Model& model, const State& state, const RunTiming& timing);
 
 // Momentum balance: |P(t) - P(0) - J_contact - J_support| / (|J_contact| + |J_support|).

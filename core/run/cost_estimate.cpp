@@ -1,0 +1,69 @@
+// The cost estimate: the probe's per-item costs times the run's counts.
+#include "core/run/cost_estimate.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "core/ice/boundary.hpp"
+#include "core/physics/pmb_forces.hpp"
+
+namespace propice {
+
+namespace {
+
+// Particles within a body's bounding sphere at time t, the free ice moved rigidly with its
+// initial velocity: the contact candidates of a step at t, before the cut deforms the ice.
+double candidatesAt(const Model& model, double t) {
+  const Vec3 drift = rigidVelocity(model.scene) * t;
+  double n = 0;
+  for (const RigidBody& body : model.bodies) {
+    if (body.spec.indenterStiffness) continue;
+    const Vec3 centre = body.poseAt(t).translation;
+    const double reach2 = body.boundingRadius * body.boundingRadius;
+    for (std::size_t i = 0; i < model.particleCount(); ++i) {
+      if (!model.held[i] && (model.reference[i] + drift - centre).squaredNorm() <= reach2) ++n;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+RunSize runSizeOf(const Model& model) {
+  RunSize s;
+  s.particles = static_cast<double>(model.particleCount());
+  s.bonds = static_cast<double>(model.bonds.size());
+  s.steps = static_cast<double>(model.time.steps);
+  s.dt = model.time.dt;
+  const double end = model.time.dt * s.steps;
+  s.contactCandidates =
+      (candidatesAt(model, 0) + candidatesAt(model, 0.5 * end) + candidatesAt(model, end)) / 3;
+  s.stencilPossible = usesLatticeStencil(model);
+  return s;
+}
+
+CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
+                          int threads, const OutputLoad& outputs, int cores) {
+  CostEstimate c;
+  c.particles = size.particles;
+  c.bonds = size.bonds;
+  c.steps = size.steps;
+  c.dt = size.dt;
+  c.bondUpdates = size.bonds * size.steps;
+  c.stencil = stencil && size.stencilPossible;
+  c.threads = std::max(1, threads);
+  const ThreadCosts& k = costsAt(figures, c.threads);
+  const double perBond = c.stencil && k.stencilPerBond_s > 0 ? k.stencilPerBond_s : k.rowsPerBond_s;
+  c.step_s = k.perStep_s + size.particles * k.perParticle_s + size.bonds * perBond +
+             size.contactCandidates * k.perContactCandidate_s;
+  c.stepping_s = size.steps * c.step_s;
+  c.output_s = outputs.outputs * outputs.perOutput_s;
+  const int available = cores > 0 ? cores : std::max(1, omp_get_num_procs());
+  c.expectedWallTime =
+      c.threads < available ? std::max(c.stepping_s, c.output_s) : c.stepping_s + c.output_s;
+  c.assumedRate = c.stepping_s > 0 ? c.bondUpdates / c.stepping_s : 0;
+  return c;
+}
+
+}  // namespace propice

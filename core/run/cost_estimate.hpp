@@ -1,0 +1,56 @@
+// The one estimate of what a run will cost in wall time, from the machine probe's figures
+// (core/run/machine_probe.hpp): `propice inspect`, the estimate line of `propice run`, the
+// GUI's cost panel and `propice study` all show this one.
+#pragma once
+#include <cstddef>
+
+#include "core/model/model.hpp"
+#include "core/run/machine_probe.hpp"
+
+namespace propice {
+
+// What the cost grows with.
+struct RunSize {
+  double particles = 0;
+  double bonds = 0;  // stored bonds (each pair once)
+  double steps = 0;
+  double dt = 0;  // [s], shown beside the steps
+  // Particles inside a body's bounding sphere, each a contact candidate, per step (the mean
+  // of the run's start, middle and end, the ice carried by its feed).
+  double contactCandidates = 0;
+  bool stencilPossible = false;  // the bonds can be walked as a lattice stencil
+};
+RunSize runSizeOf(const Model& model);
+
+// Work a front end does beside the stepping, such as rendering frames: how many outputs and
+// the wall time of one, measured by the front end (core/ has no renderer).
+struct OutputLoad {
+  double outputs = 0;
+  double perOutput_s = 0;
+};
+
+struct CostEstimate {
+  double particles = 0;
+  double bonds = 0;
+  double steps = 0;
+  double dt = 0;
+  double bondUpdates = 0;  // bonds * steps
+  bool stencil = false;    // the bonds walked as a lattice stencil, else the partner-list rows
+  int threads = 1;
+  double step_s = 0;            // one step
+  double stepping_s = 0;        // every step
+  double output_s = 0;          // the outputs alone
+  double expectedWallTime = 0;  // [s] stepping and outputs together
+  double assumedRate = 0;       // bond updates per second of the stepping, for display
+};
+
+// The wall time of a run of `size` walked as `stencil` says on `threads` stepping threads,
+// with `outputs` made by one more thread, on a machine of `cores` cores (0: the cores OpenMP
+// sees). A step costs perStep + particles perParticle + bonds perBond + candidates
+// perContactCandidate at that thread count. The outputs overlap the stepping when a core is
+// left for them (wall = the longer of the two); otherwise the renderer takes its time from a
+// stepping thread that the others then wait for at the next barrier, and the two add up.
+CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
+                          int threads, const OutputLoad& outputs = {}, int cores = 0);
+
+}  // namespace propice

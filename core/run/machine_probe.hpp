@@ -1,0 +1,65 @@
+// The machine probe: how fast this machine and this build step a small lattice block, timed in
+// a fraction of a second. The cost estimate (core/run/cost_estimate.hpp) and the choice of bond
+// layout and thread count (core/run/stepping_plan.hpp) are made from its figures instead of a
+// constant measured once on another machine: on a 2-core AVX2 machine that constant was off
+// by 5-14x, and there the partner-list rows beat the stencil that was always chosen.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/scene/scene.hpp"
+
+namespace propice {
+
+// What the per-bond cost depends on besides the machine: the bonds per particle (horizon
+// factor m), whether bonds yield in compression (only the rows have the yield, and it costs
+// about 2x per bond) and the precision (a float lane group holds twice the bonds).
+struct ProbeKey {
+  double horizonFactor = 3;
+  bool crushes = false;
+  Precision precision = Precision::Double;
+  bool operator==(const ProbeKey&) const = default;
+};
+ProbeKey probeKeyOf(const Scene& scene);
+
+// Costs at one OpenMP thread count, in seconds of wall time. A step of a model costs
+// perStep + particles * perParticle + bonds * (the layout's perBond)
+//   + contact candidates * perContactCandidate.
+struct ThreadCosts {
+  int threads = 1;
+  double stencilPerBond_s = 0;  // 0: not measured (an ice that crushes walks the rows)
+  double rowsPerBond_s = 0;
+  // The rest of a step, per particle: the half kicks and drift, the kernel's packing and
+  // write-back, the supports and the contact's distance test.
+  double perParticle_s = 0;
+  // Per step whatever the size: the fork, join and barriers of the step's parallel regions.
+  double perStep_s = 0;
+  // A particle inside a body's bounding sphere: frame transform, group culling, panel grid.
+  double perContactCandidate_s = 0;
+};
+
+struct ProbeFigures {
+  ProbeKey key;
+  std::string cpu;    // cpuModelName()
+  std::string build;  // buildId()
+  // One entry a thread count probed: 1 and the threads OpenMP sees (one entry if that is 1).
+  std::vector<ThreadCosts> byThreads;
+  double probe_s = 0;      // wall time the probe took
+  bool fromCache = false;  // read back from the cache, not measured in this process
+};
+
+// The costs at `threads`: the probed entry with the most threads not above it (a count above
+// the cores probed gains nothing more).
+const ThreadCosts& costsAt(const ProbeFigures& figures, int threads);
+
+// Times the block of `key` on this machine at 1 thread and at the threads OpenMP sees. Leaves
+// the calling thread's OpenMP thread count as it found it.
+ProbeFigures probeMachine(const ProbeKey& key);
+
+// "AMD EPYC 9R45 ..." from /proc/cpuinfo ("unknown CPU" where there is none).
+std::string cpuModelName();
+// The propice version, compiler and instruction set of the bond passes: a cached probe of
+// another build is not this build's speed.
+std::string buildId();
+
+}  // namespace propice

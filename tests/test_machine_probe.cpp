@@ -1,0 +1,229 @@
+// The machine probe's cache (round trip; a stale, damaged or missing file is probed again,
+// never an error), the stepping plan following the probe's figures (fake ones, so that the
+// choice is known), and the cost estimate against a hand computation. Nothing here is timed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/run/cost_estimate.hpp"
+#include "core/run/probe_cache.hpp"
+#include "core/run/stepping_plan.hpp"
+#include "probe_test_support.hpp"
+
+using namespace propice;
+using propice::test::fakeProbeFigures;
+
+namespace {
+
+std::string tempPath(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "propice_probe_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::filesystem::remove(path);
+  return path;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::trunc) << text;
+}
+
+ProbeKey floatCrushing() {
+  ProbeKey k;
+  k.horizonFactor = 3.015;
+  k.crushes = true;
+  k.precision = Precision::Float;
+  return k;
+}
+
+// A size of the default milling scene's order: 5760 particles, 274 k bonds.
+RunSize millingSize(bool stencilPossible) {
+  RunSize s;
+  s.particles = 5760;
+  s.bonds = 274260;
+  s.steps = 1000;
+  s.dt = 1e-6;
+  s.contactCandidates = 2000;
+  s.stencilPossible = stencilPossible;
+  return s;
+}
+
+}  // namespace
+
+TEST(ProbeCache, RoundTripKeepsEveryFigureAndEveryKey) {
+  const std::string path = tempPath("round_trip.json");
+  ProbeFigures a = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
+  a.key = floatCrushing();
+  ProbeFigures b = fakeProbeFigures(1e-9, 3e-9, 1e-5, 3e-5);  // another key, same build
+  ASSERT_TRUE(writeProbeCache(path, a));
+  ASSERT_TRUE(writeProbeCache(path, b));
+  const auto readA = readProbeCache(path, a.key, a.cpu, a.build);
+  const auto readB = readProbeCache(path, b.key, b.cpu, b.build);
+  ASSERT_TRUE(readA && readB);
+  EXPECT_TRUE(readA->fromCache);
+  ASSERT_EQ(readA->byThreads.size(), a.byThreads.size());
+  for (std::size_t k = 0; k < a.byThreads.size(); ++k) {
+    const ThreadCosts &x = a.byThreads[k], &y = readA->byThreads[k];
+    EXPECT_EQ(x.threads, y.threads);
+    EXPECT_EQ(x.stencilPerBond_s, y.stencilPerBond_s);
+    EXPECT_EQ(x.rowsPerBond_s, y.rowsPerBond_s);
+    EXPECT_EQ(x.perParticle_s, y.perParticle_s);
+    EXPECT_EQ(x.perStep_s, y.perStep_s);
+    EXPECT_EQ(x.perContactCandidate_s, y.perContactCandidate_s);
+  }
+  EXPECT_EQ(readB->byThreads[1].rowsPerBond_s, b.byThreads[1].rowsPerBond_s);
+  // Writing a key again replaces its entry, the other stays.
+  a.byThreads[0].rowsPerBond_s = 7e-9;
+  ASSERT_TRUE(writeProbeCache(path, a));
+  EXPECT_EQ(readProbeCache(path, a.key, a.cpu, a.build)->byThreads[0].rowsPerBond_s, 7e-9);
+  EXPECT_TRUE(readProbeCache(path, b.key, b.cpu, b.build));
+  const nlohmann::json file = nlohmann::json::parse(std::ifstream(path));
+  EXPECT_EQ(file["entries"].size(), 2u);
+}
+
+TEST(ProbeCache, AnotherCpuOrBuildIsStale) {
+  const std::string path = tempPath("stale.json");
+  const ProbeFigures f = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
+  ASSERT_TRUE(writeProbeCache(path, f));
+  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build + " (rebuilt)"));
+  EXPECT_FALSE(readProbeCache(path, f.key, "another CPU", f.build));
+  ProbeKey other = f.key;
+  other.horizonFactor = 4;
+  EXPECT_FALSE(readProbeCache(path, other, f.cpu, f.build));
+  // A new build's figures replace the stale file's, not add to them.
+  ProbeFigures rebuilt = f;
+  rebuilt.build += " (rebuilt)";
+  ASSERT_TRUE(writeProbeCache(path, rebuilt));
+  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build));
+  EXPECT_TRUE(readProbeCache(path, f.key, f.cpu, rebuilt.build));
+}
+
+TEST(ProbeCache, MissingOrDamagedFileIsNoError) {
+  const ProbeFigures f = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
+  const std::string path = tempPath("damaged.json");
+  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build));  // missing
+  for (const std::string& text :
+       {std::string("not json at all"), std::string("{\"format\": 1, \"cpu\": "),
+        std::string("[1, 2, 3]"), std::string("{\"format\": 1}")}) {
+    writeText(path, text);
+    EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build)) << text;
+    ASSERT_TRUE(writeProbeCache(path, f)) << text;  // replaces the damaged file
+    EXPECT_TRUE(readProbeCache(path, f.key, f.cpu, f.build)) << text;
+  }
+  // An entry with a figure that cannot be a cost is not used.
+  nlohmann::json file = nlohmann::json::parse(std::ifstream(path));
+  file["entries"][0]["by_threads"][0]["rows_per_bond_s"] = -1;
+  writeText(path, file.dump());
+  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build));
+  file["entries"][0]["by_threads"][0]["rows_per_bond_s"] = "fast";
+  writeText(path, file.dump());
+  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build));
+}
+
+TEST(ProbeCache, DamagedCacheIsProbedAgainAndRewritten) {
+  // The one test that runs the probe itself (a fraction of a second): its figures are whole,
+  // and they replace what was in the file.
+  const std::string path = tempPath("reprobe.json");
+  writeText(path, "{ damaged");
+  ProbeKey key;
+  key.horizonFactor = 3.015;
+  const ProbeFigures f = cachedProbe(key, {path, false});
+  EXPECT_FALSE(f.fromCache);
+  ASSERT_FALSE(f.byThreads.empty());
+  EXPECT_EQ(f.byThreads.front().threads, 1);
+  for (const ThreadCosts& c : f.byThreads) {
+    EXPECT_GT(c.rowsPerBond_s, 0);
+    EXPECT_GT(c.stencilPerBond_s, 0);  // an elastic-brittle lattice block has a stencil
+    EXPECT_GT(c.perStep_s, 0);
+    EXPECT_TRUE(std::isfinite(c.perParticle_s) && c.perParticle_s >= 0);
+    EXPECT_TRUE(std::isfinite(c.perContactCandidate_s) && c.perContactCandidate_s >= 0);
+  }
+  const auto cached = readProbeCache(path, key, cpuModelName(), buildId());
+  ASSERT_TRUE(cached);
+  EXPECT_EQ(cached->byThreads.front().rowsPerBond_s, f.byThreads.front().rowsPerBond_s);
+  // Read back now, unless a re-probe is asked for.
+  EXPECT_TRUE(cachedProbe(key, {path, false}).fromCache);
+  EXPECT_FALSE(cachedProbe(key, {path, true}).fromCache);
+}
+
+TEST(CostEstimate, IsTheProbesCostsTimesTheCounts) {
+  ProbeFigures f = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
+  f.byThreads[0].perParticle_s = 4e-8;
+  f.byThreads[0].perContactCandidate_s = 5e-8;
+  const RunSize size = millingSize(true);
+  // One thread, rows: 1e-5 + 5760 * 4e-8 + 274260 * 1e-9 + 2000 * 5e-8 s a step.
+  const double rowsStep = 1e-5 + 5760 * 4e-8 + 274260 * 1e-9 + 2000 * 5e-8;
+  const CostEstimate rows = estimateCost(f, size, false, 1, {}, 2);
+  EXPECT_DOUBLE_EQ(rows.step_s, rowsStep);
+  EXPECT_DOUBLE_EQ(rows.stepping_s, 1000 * rowsStep);
+  EXPECT_DOUBLE_EQ(rows.expectedWallTime, 1000 * rowsStep);
+  EXPECT_DOUBLE_EQ(rows.bondUpdates, 274260.0 * 1000);
+  EXPECT_DOUBLE_EQ(rows.assumedRate, 274260.0 / rowsStep);
+  EXPECT_FALSE(rows.stencil);
+  // The stencil's per-bond figure where it is walked; the rows' where it cannot be.
+  const double stencilStep = rowsStep + 274260 * (2e-9 - 1e-9);
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 1, {}, 2).step_s, stencilStep);
+  EXPECT_DOUBLE_EQ(estimateCost(f, millingSize(false), true, 1, {}, 2).step_s, rowsStep);
+  // Frames on a free core overlap the stepping: the longer of the two.
+  const OutputLoad frames{150, 0.05};
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, false, 1, frames, 2).expectedWallTime,
+                   std::max(1000 * rowsStep, 7.5));
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, false, 1, {150, 1.0}, 2).expectedWallTime, 150.0);
+  // On every core they add up; and a count above those probed costs as the most probed.
+  const CostEstimate two = estimateCost(f, size, false, 2, frames, 2);
+  const double twoStep = 3e-5 + 274260 * 1e-9 / 2;  // the fake's 2-thread figures
+  EXPECT_DOUBLE_EQ(two.step_s, twoStep);
+  EXPECT_DOUBLE_EQ(two.output_s, 7.5);
+  EXPECT_DOUBLE_EQ(two.expectedWallTime, 1000 * twoStep + 7.5);
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, false, 8, frames, 16).step_s, twoStep);
+}
+
+TEST(SteppingPlan, TakesTheLayoutTheProbeFoundFaster) {
+  const RunSize size = millingSize(true);
+  // Stencil 2x faster per bond than the rows (as on the AVX-512 machine).
+  const SteppingPlan stencil =
+      planStepping(fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), size, 0, {}, std::nullopt, 2);
+  EXPECT_EQ(stencil.layout, BondLayout::Best);
+  EXPECT_TRUE(stencil.stencil);
+  EXPECT_NE(stencil.why.find("lattice stencil: 2e+09 bond updates/s against 1e+09"),
+            std::string::npos)
+      << stencil.why;
+  // Rows faster (as on the AVX2 machine: 56.6 against 72.1 ms a kernel call).
+  const SteppingPlan rows =
+      planStepping(fakeProbeFigures(2e-9, 1.6e-9, 1e-5, 3e-5), size, 0, {}, std::nullopt, 2);
+  EXPECT_EQ(rows.layout, BondLayout::Rows);
+  EXPECT_FALSE(rows.stencil);
+  EXPECT_NE(rows.why.find("partner-list rows"), std::string::npos) << rows.why;
+  // No stencil possible (an ice that crushes): Best, which walks the rows.
+  const SteppingPlan only =
+      planStepping(fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), millingSize(false), 0);
+  EXPECT_EQ(only.layout, BondLayout::Best);
+  EXPECT_FALSE(only.stencil);
+  // A layout fixed by a checkpoint stays, whatever the probe says.
+  const SteppingPlan fixed =
+      planStepping(fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), size, 0, {}, BondLayout::Rows, 2);
+  EXPECT_EQ(fixed.layout, BondLayout::Rows);
+  EXPECT_FALSE(fixed.stencil);
+}
+
+TEST(SteppingPlan, TakesTheFasterThreadCount) {
+  // The fake's 2 threads halve the per-bond cost but add 3e-5 s a step against 1e-5.
+  const ProbeFigures f = fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5);
+  RunSize tiny = millingSize(true);
+  tiny.particles = 500;
+  tiny.bonds = 10000;  // 1 thread: 2e-5 s a step; 2 threads: 3.5e-5 s
+  tiny.contactCandidates = 0;
+  EXPECT_EQ(planStepping(f, tiny, 0, {}, std::nullopt, 2).threads, 1);
+  EXPECT_EQ(planStepping(f, millingSize(true), 0, {}, std::nullopt, 2).threads, 2);
+  // Asked for: kept.
+  EXPECT_EQ(planStepping(f, tiny, 2, {}, std::nullopt, 2).threads, 2);
+  // Frames that take a core: one thread leaves it to them (the milling size steps in
+  // 0.284 ms on 1 thread, 0.167 ms on 2; 150 frames of 1 ms overlap on 1 thread only).
+  const SteppingPlan withFrames =
+      planStepping(f, millingSize(true), 0, OutputLoad{150, 1.0}, std::nullopt, 2);
+  EXPECT_EQ(withFrames.threads, 1);
+  EXPECT_DOUBLE_EQ(withFrames.cost.expectedWallTime, 150.0);
+}
