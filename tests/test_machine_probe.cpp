@@ -57,6 +57,10 @@ TEST(ProbeCache, RoundTripKeepsEveryFigureAndEveryKey) {
   const std::string path = tempPath("round_trip.json");
   ProbeFigures a = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
   a.key = floatCrushing();
+  a.bonds = 1.7e5;
+  a.largeBonds = 1.2e6;
+  a.byThreads[1].largeStencilPerBond_s = 3e-9;
+  a.byThreads[1].largeRowsPerBond_s = 4e-9;
   ProbeFigures b = fakeProbeFigures(1e-9, 3e-9, 1e-5, 3e-5);  // another key, same build
   ASSERT_TRUE(writeProbeCache(path, a));
   ASSERT_TRUE(writeProbeCache(path, b));
@@ -70,10 +74,14 @@ TEST(ProbeCache, RoundTripKeepsEveryFigureAndEveryKey) {
     EXPECT_EQ(x.threads, y.threads);
     EXPECT_EQ(x.stencilPerBond_s, y.stencilPerBond_s);
     EXPECT_EQ(x.rowsPerBond_s, y.rowsPerBond_s);
+    EXPECT_EQ(x.largeStencilPerBond_s, y.largeStencilPerBond_s);
+    EXPECT_EQ(x.largeRowsPerBond_s, y.largeRowsPerBond_s);
     EXPECT_EQ(x.perParticle_s, y.perParticle_s);
     EXPECT_EQ(x.perStep_s, y.perStep_s);
     EXPECT_EQ(x.perContactCandidate_s, y.perContactCandidate_s);
   }
+  EXPECT_EQ(readA->bonds, 1.7e5);
+  EXPECT_EQ(readA->largeBonds, 1.2e6);
   EXPECT_EQ(readB->byThreads[1].rowsPerBond_s, b.byThreads[1].rowsPerBond_s);
   // Writing a key again replaces its entry, the other stays.
   a.byThreads[0].rowsPerBond_s = 7e-9;
@@ -137,10 +145,13 @@ TEST(ProbeCache, DamagedCacheIsProbedAgainAndRewritten) {
   for (const ThreadCosts& c : f.byThreads) {
     EXPECT_GT(c.rowsPerBond_s, 0);
     EXPECT_GT(c.stencilPerBond_s, 0);  // an elastic-brittle lattice block has a stencil
+    EXPECT_GT(c.largeRowsPerBond_s, 0);
+    EXPECT_GT(c.largeStencilPerBond_s, 0);
     EXPECT_GT(c.perStep_s, 0);
     EXPECT_TRUE(std::isfinite(c.perParticle_s) && c.perParticle_s >= 0);
     EXPECT_TRUE(std::isfinite(c.perContactCandidate_s) && c.perContactCandidate_s >= 0);
   }
+  EXPECT_GT(f.largeBonds, f.bonds);
   const auto cached = readProbeCache(path, key, cpuModelName(), buildId());
   ASSERT_TRUE(cached);
   EXPECT_EQ(cached->byThreads.front().rowsPerBond_s, f.byThreads.front().rowsPerBond_s);
@@ -179,6 +190,28 @@ TEST(CostEstimate, IsTheProbesCostsTimesTheCounts) {
   EXPECT_DOUBLE_EQ(two.output_s, 7.5);
   EXPECT_DOUBLE_EQ(two.expectedWallTime, 1000 * twoStep + 7.5);
   EXPECT_DOUBLE_EQ(estimateCost(f, size, false, 8, frames, 16).step_s, twoStep);
+}
+
+TEST(CostEstimate, PerBondCostGrowsWithTheModelBetweenTheTwoBlocks) {
+  ProbeFigures f = fakeProbeFigures(1e-9, 3e-9, 1e-5, 3e-5);
+  f.bonds = 1e5;
+  f.largeBonds = 1e6;
+  ThreadCosts& one = f.byThreads[0];
+  one.largeStencilPerBond_s = 2e-9;
+  one.largeRowsPerBond_s = 5e-9;
+  EXPECT_DOUBLE_EQ(perBondAt(f, one, true, 1e4), 1e-9);  // below the small block: its figure
+  EXPECT_DOUBLE_EQ(perBondAt(f, one, true, std::sqrt(1e5 * 1e6)), 1.5e-9);  // halfway in log
+  EXPECT_DOUBLE_EQ(perBondAt(f, one, true, 1e7), 2e-9);  // above the large block: its figure
+  EXPECT_DOUBLE_EQ(perBondAt(f, one, false, std::sqrt(1e5 * 1e6)), 4e-9);
+  // The estimate takes it: 1e7 bonds on 1 thread, stencil.
+  RunSize size;
+  size.bonds = 1e7;
+  size.steps = 10;
+  size.stencilPossible = true;
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 1, {}, 2).step_s, 1e-5 + 1e7 * 2e-9);
+  // Without a large block's figures the small block's hold at any size.
+  one.largeStencilPerBond_s = 0;
+  EXPECT_DOUBLE_EQ(perBondAt(f, one, true, 1e7), 1e-9);
 }
 
 TEST(SteppingPlan, TakesTheLayoutTheProbeFoundFaster) {

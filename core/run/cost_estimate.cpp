@@ -54,7 +54,7 @@ CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool
   c.stencil = stencil && size.stencilPossible;
   c.threads = std::max(1, threads);
   const ThreadCosts& k = costsAt(figures, c.threads);
-  const double perBond = c.stencil && k.stencilPerBond_s > 0 ? k.stencilPerBond_s : k.rowsPerBond_s;
+  const double perBond = perBondAt(figures, k, c.stencil, size.bonds);
   c.step_s = k.perStep_s + size.particles * k.perParticle_s + size.bonds * perBond +
              size.contactCandidates * k.perContactCandidate_s;
   c.stepping_s = size.steps * c.step_s;

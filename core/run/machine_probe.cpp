@@ -1,13 +1,16 @@
 // The probe's timings: a block of 40 x 12 x 8 sites (3840 particles, the run axis longer than
 // a float lane group, as in the shipped scenes) and a block of 4 x 4 x 4 sites, whose
-// difference separates the per-bond and per-particle costs from the per-step ones; the large
-// block once more with a plate above it for the contact's cost per candidate.
+// difference separates the per-bond and per-particle costs from the per-step ones; the bond
+// kernels again in a block of 80 x 24 x 12 sites (23 k particles, 1.2 M bonds at m = 3),
+// whose working set no longer fits the caches; the first block once more with a plate above
+// it for the contact's cost per candidate.
 #include "core/run/machine_probe.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -34,6 +37,7 @@ double secondsSince(Clock::time_point start) {
 constexpr double kProbeDx = 0.005;
 constexpr int kLargeSites[3] = {40, 12, 8};
 constexpr int kSmallSites[3] = {4, 4, 4};
+constexpr int kHugeSites[3] = {80, 24, 12};
 
 std::string probeToml(const ProbeKey& key, const int sites[3], bool plate) {
   char text[1536];
@@ -102,7 +106,8 @@ struct Timed {
   double kernelOfStep_s = 0;         // the kernel call of that layout
 };
 
-Timed timeBlock(const Model& model) {
+// The kernel of each layout; the whole step too when `steps`.
+Timed timeBlock(const Model& model, bool steps = true) {
   Timed t;
   t.particles = static_cast<double>(model.particleCount());
   t.bonds = static_cast<double>(model.bonds.size());
@@ -121,23 +126,30 @@ Timed timeBlock(const Model& model) {
     });
     t.kernelOfStep_s = t.stencil_s;
   }
+  if (!steps) return t;
   State stepping = makeInitialState(model);
   perturb(model, stepping);
   t.step_s = medianCall_s([&] { step(model, stepping); });
   return t;
 }
 
-ThreadCosts probeAt(int threads, const Model& large, const Model& small, const Model& plate) {
+ThreadCosts probeAt(int threads, const Model& large, const Model& small, const Model& huge,
+                    const Model& plate) {
   omp_set_num_threads(threads);
   ThreadCosts c;
   c.threads = threads;
-  const Timed l = timeBlock(large), s = timeBlock(small);
+  const Timed l = timeBlock(large), s = timeBlock(small), h = timeBlock(huge, false);
   const double bonds = std::max(1.0, l.bonds - s.bonds);
   const double particles = std::max(1.0, l.particles - s.particles);
   // A floor far below any machine's cost: timer noise must not make a layout free.
   constexpr double kFloor_s = 1e-13;
   c.rowsPerBond_s = std::max(kFloor_s, (l.rows_s - s.rows_s) / bonds);
   if (l.stencil_s > 0) c.stencilPerBond_s = std::max(kFloor_s, (l.stencil_s - s.stencil_s) / bonds);
+  const double hugeBonds = std::max(1.0, h.bonds - s.bonds);
+  c.largeRowsPerBond_s = std::max(kFloor_s, (h.rows_s - s.rows_s) / hugeBonds);
+  if (h.stencil_s > 0) {
+    c.largeStencilPerBond_s = std::max(kFloor_s, (h.stencil_s - s.stencil_s) / hugeBonds);
+  }
   c.perParticle_s =
       std::max(0.0, (l.step_s - l.kernelOfStep_s) - (s.step_s - s.kernelOfStep_s)) / particles;
   c.perStep_s = s.step_s;
@@ -163,6 +175,19 @@ ProbeKey probeKeyOf(const Scene& scene) {
   return k;
 }
 
+double perBondAt(const ProbeFigures& figures, const ThreadCosts& costs, bool stencil,
+                 double bonds) {
+  const double small =
+      stencil && costs.stencilPerBond_s > 0 ? costs.stencilPerBond_s : costs.rowsPerBond_s;
+  const double large = stencil && costs.stencilPerBond_s > 0 ? costs.largeStencilPerBond_s
+                                                             : costs.largeRowsPerBond_s;
+  if (large <= 0 || figures.largeBonds <= figures.bonds || figures.bonds <= 0) return small;
+  if (bonds <= figures.bonds) return small;
+  if (bonds >= figures.largeBonds) return large;
+  const double w = std::log(bonds / figures.bonds) / std::log(figures.largeBonds / figures.bonds);
+  return small + w * (large - small);
+}
+
 const ThreadCosts& costsAt(const ProbeFigures& figures, int threads) {
   const ThreadCosts* best = &figures.byThreads.front();
   for (const ThreadCosts& c : figures.byThreads) {
@@ -180,10 +205,14 @@ ProbeFigures probeMachine(const ProbeKey& key) {
   const auto large = buildModel(parseScene(probeToml(key, kLargeSites, false), "machine probe"));
   const auto small = buildModel(parseScene(probeToml(key, kSmallSites, false), "machine probe"));
   const auto plate = buildModel(parseScene(probeToml(key, kLargeSites, true), "machine probe"));
+  const auto huge = buildModel(parseScene(probeToml(key, kHugeSites, false), "machine probe"));
+  // The bonds the per-bond figures are counted over (the small block's taken off).
+  f.bonds = static_cast<double>(large->bonds.size() - small->bonds.size());
+  f.largeBonds = static_cast<double>(huge->bonds.size() - small->bonds.size());
   const int before = omp_get_max_threads();
   const int cores = std::max(1, omp_get_num_procs());
-  f.byThreads.push_back(probeAt(1, *large, *small, *plate));
-  if (cores > 1) f.byThreads.push_back(probeAt(cores, *large, *small, *plate));
+  f.byThreads.push_back(probeAt(1, *large, *small, *huge, *plate));
+  if (cores > 1) f.byThreads.push_back(probeAt(cores, *large, *small, *huge, *plate));
   omp_set_num_threads(before);
   f.probe_s = secondsSince(start);
   return f;

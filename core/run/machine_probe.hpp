@@ -23,12 +23,20 @@ struct ProbeKey {
 ProbeKey probeKeyOf(const Scene& scene);
 
 // Costs at one OpenMP thread count, in seconds of wall time. A step of a model costs
-// perStep + particles * perParticle + bonds * (the layout's perBond)
+// perStep + particles * perParticle + bonds * (the layout's perBond at that many bonds)
 //   + contact candidates * perContactCandidate.
+// The cost of a bond grows with the model until its working set has left the caches: 1.5x
+// from 176 k to 1.6 M bonds, then flat to 6.7 M (lattice stencil, 2 threads, 2026-12-17), so
+// the bonds are timed in two blocks and perBondAt interpolates between them.
 struct ThreadCosts {
   int threads = 1;
-  double stencilPerBond_s = 0;  // 0: not measured (an ice that crushes walks the rows)
+  // In the block of ProbeFigures::bonds bonds; 0: not measured (an ice that crushes walks
+  // the rows).
+  double stencilPerBond_s = 0;
   double rowsPerBond_s = 0;
+  // In the block of ProbeFigures::largeBonds bonds; 0: not measured (the smaller's hold).
+  double largeStencilPerBond_s = 0;
+  double largeRowsPerBond_s = 0;
   // The rest of a step, per particle: the half kicks and drift, the kernel's packing and
   // write-back, the supports and the contact's distance test.
   double perParticle_s = 0;
@@ -44,6 +52,8 @@ struct ProbeFigures {
   std::string build;  // buildId()
   // One entry a thread count probed: 1 and the threads OpenMP sees (one entry if that is 1).
   std::vector<ThreadCosts> byThreads;
+  double bonds = 0;        // bonds of the block the per-bond costs were timed in
+  double largeBonds = 0;   // and of the larger block
   double probe_s = 0;      // wall time the probe took
   bool fromCache = false;  // read back from the cache, not measured in this process
 };
@@ -51,6 +61,10 @@ struct ProbeFigures {
 // The costs at `threads`: the probed entry with the most threads not above it (a count above
 // the cores probed gains nothing more).
 const ThreadCosts& costsAt(const ProbeFigures& figures, int threads);
+
+// The cost of one bond of a model of `bonds` bonds walked as `stencil` says: the two blocks'
+// figures interpolated in log(bonds), the nearer one's outside them.
+double perBondAt(const ProbeFigures& figures, const ThreadCosts& costs, bool stencil, double bonds);
 
 // Times the block of `key` on this machine at 1 thread and at the threads OpenMP sees. Leaves
 // the calling thread's OpenMP thread count as it found it.

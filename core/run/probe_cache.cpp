@@ -26,11 +26,15 @@ nlohmann::json keyJson(const ProbeKey& k) {
 nlohmann::json entryJson(const ProbeFigures& f) {
   nlohmann::json e = keyJson(f.key);
   e["probe_s"] = f.probe_s;
+  e["bonds"] = f.bonds;
+  e["large_bonds"] = f.largeBonds;
   nlohmann::json threads = nlohmann::json::array();
   for (const ThreadCosts& c : f.byThreads) {
     threads.push_back({{"threads", c.threads},
                        {"stencil_per_bond_s", c.stencilPerBond_s},
                        {"rows_per_bond_s", c.rowsPerBond_s},
+                       {"large_stencil_per_bond_s", c.largeStencilPerBond_s},
+                       {"large_rows_per_bond_s", c.largeRowsPerBond_s},
                        {"per_particle_s", c.perParticle_s},
                        {"per_step_s", c.perStep_s},
                        {"per_contact_candidate_s", c.perContactCandidate_s}});
@@ -49,12 +53,16 @@ ProbeFigures figuresOf(const nlohmann::json& e, const ProbeKey& key) {
   ProbeFigures f;
   f.key = key;
   f.probe_s = cost(e, "probe_s");
+  f.bonds = cost(e, "bonds");
+  f.largeBonds = cost(e, "large_bonds");
   for (const nlohmann::json& t : e.at("by_threads")) {
     ThreadCosts c;
     c.threads = t.at("threads").get<int>();
     if (c.threads < 1) throw std::runtime_error("bad thread count");
     c.stencilPerBond_s = cost(t, "stencil_per_bond_s");
     c.rowsPerBond_s = cost(t, "rows_per_bond_s");
+    c.largeStencilPerBond_s = cost(t, "large_stencil_per_bond_s");
+    c.largeRowsPerBond_s = cost(t, "large_rows_per_bond_s");
     c.perParticle_s = cost(t, "per_particle_s");
     c.perStep_s = cost(t, "per_step_s");
     c.perContactCandidate_s = cost(t, "per_contact_candidate_s");

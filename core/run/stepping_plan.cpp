@@ -76,8 +76,8 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
   if (!size.stencilPossible) {
     why = "partner-list rows, the only layout of these bonds";
   } else {
-    const double chosen = best.stencil ? k.stencilPerBond_s : k.rowsPerBond_s;
-    const double other = best.stencil ? k.rowsPerBond_s : k.stencilPerBond_s;
+    const double chosen = perBondAt(figures, k, best.stencil, size.bonds);
+    const double other = perBondAt(figures, k, !best.stencil, size.bonds);
     why = std::string(layoutName(best.stencil)) + ": " + rate(chosen) + " bond updates/s against " +
           rate(other) + " for the " + layoutName(!best.stencil);
   }
@@ -119,11 +119,18 @@ nlohmann::json steppingJson(const SteppingPlan& plan, const ProbeFigures& figure
          {"stencil_bond_updates_per_s",
           c.stencilPerBond_s > 0 ? nlohmann::json(1 / c.stencilPerBond_s) : nlohmann::json()},
          {"rows_bond_updates_per_s", 1 / c.rowsPerBond_s},
+         {"large_stencil_bond_updates_per_s", c.largeStencilPerBond_s > 0
+                                                  ? nlohmann::json(1 / c.largeStencilPerBond_s)
+                                                  : nlohmann::json()},
+         {"large_rows_bond_updates_per_s",
+          c.largeRowsPerBond_s > 0 ? nlohmann::json(1 / c.largeRowsPerBond_s) : nlohmann::json()},
          {"per_particle_s", c.perParticle_s},
          {"per_step_s", c.perStep_s},
          {"per_contact_candidate_s", c.perContactCandidate_s}});
   }
   probe["by_threads"] = byThreads;
+  probe["bonds"] = figures.bonds;
+  probe["large_bonds"] = figures.largeBonds;
   nlohmann::json j;
   j["layout"] = layoutName(plan.stencil);
   j["threads"] = plan.threads;
