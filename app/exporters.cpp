@@ -1,9 +1,11 @@
 // PNG/mp4 frames and VTU series as output-stage plug-ins of the batch run.
 #include "app/exporters.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "core/base/errors.hpp"
 #include "render/frame_writer.hpp"
@@ -64,20 +66,24 @@ class FrameExporter final : public SnapshotExporter, public FrameExporterStatus 
 
   void write(const Snapshot& snapshot) override { writeFrame(snapshot, overlay_); }
   double timeOneOutput(const Snapshot& snapshot) override {
-    // The first render builds VTK's pipelines and compiles the shaders; the second costs
-    // what every later frame does.
+    // The first render builds VTK's pipelines and compiles the shaders; of the three after
+    // it the median, since one frame on a shared machine can be preempted.
     const std::string path = (std::filesystem::path(frameDir_) / ".frame-cost.png").string();
-    double seconds = 0;
-    for (int k = 0; k < 2; ++k) {
+    std::vector<double> seconds;
+    for (int k = 0; k < 4; ++k) {
       const auto start = std::chrono::steady_clock::now();
       view_->update(snapshot, overlay_);
       view_->render(*context_);
       writer_.write(view_->renderWindow(), path);
-      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (k > 0) {
+        seconds.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
     }
+    std::sort(seconds.begin(), seconds.end());
     std::error_code ec;
     std::filesystem::remove(path, ec);
-    return seconds;
+    return seconds[1];
   }
   nlohmann::json progress() const override { return {{"frames", count_}}; }
   void resume(const nlohmann::json& progress) override {

@@ -94,8 +94,9 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
       outputs.outputs += count;
     }
   }
+  // The frames overlap the stepping only on a core no one else is using (idleCores).
   const SteppingPlan plan = planStepping(options.probe, size, requestedThreads(options.threads),
-                                         outputs, model->bondLayout);
+                                         outputs, model->bondLayout, idleCores());
   const int threads = plan.threads;
   if (!options.quiet) printCostEstimate(*model, plan);
   // A resumed run's exporters go on with the numbers and cadence they had.

@@ -65,7 +65,9 @@ double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::s
 // (the run's choice, core/run/stepping_plan.hpp, or a checkpoint's).
 std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout = BondLayout::Best);
 
-// The OpenMP threads to step `model` with: `requested` when > 0, else OMP_NUM_THREADS's
+// The OpenMP threads to step `model` with when no stepping plan chose them (a worker started
+// with threads = 0; runs get theirs from the machine probe, core/run/stepping_plan.hpp):
+// `requested` when > 0, else OMP_NUM_THREADS's
 // count when that is set (the user's choice; `propice --threads N` sets it), else one thread
 // per kBondsPerThread stored bonds, between 1 and the cores OpenMP sees. Below that size the
 // fork/join and barrier cost of a step's parallel regions eats the split: the default milling

@@ -45,11 +45,12 @@ struct CostEstimate {
 };
 
 // The wall time of a run of `size` walked as `stencil` says on `threads` stepping threads,
-// with `outputs` made by one more thread, on a machine of `cores` cores (0: the cores OpenMP
-// sees). A step costs perStep + particles perParticle + bonds perBond + candidates
-// perContactCandidate at that thread count. The outputs overlap the stepping when a core is
-// left for them (wall = the longer of the two); otherwise the renderer takes its time from a
-// stepping thread that the others then wait for at the next barrier, and the two add up.
+// with `outputs` made by one more thread, on a machine of `cores` free cores (0: the cores
+// OpenMP sees; a run passes idleCores()). A step costs perStep + particles perParticle + bonds
+// perBond + candidates perContactCandidate at that thread count. The outputs overlap the stepping
+// when a core is left for them (wall = the longer of the two); otherwise the renderer takes its
+// time from a stepping thread that the others then wait for at the next barrier, and the two add
+// up.
 CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
                           int threads, const OutputLoad& outputs = {}, int cores = 0);
 

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <random>
@@ -216,6 +217,13 @@ ProbeFigures probeMachine(const ProbeKey& key) {
   omp_set_num_threads(before);
   f.probe_s = secondsSince(start);
   return f;
+}
+
+int idleCores() {
+  const int cores = std::max(1, omp_get_num_procs());
+  double load[1] = {0};
+  if (getloadavg(load, 1) != 1) return cores;
+  return std::clamp(cores - static_cast<int>(std::floor(load[0])), 1, cores);
 }
 
 std::string cpuModelName() {

@@ -70,6 +70,11 @@ double perBondAt(const ProbeFigures& figures, const ThreadCosts& costs, bool ste
 // the calling thread's OpenMP thread count as it found it.
 ProbeFigures probeMachine(const ProbeKey& key);
 
+// The cores not busy with other processes now: the cores OpenMP sees less the 1-minute load
+// average (rounded down), at least 1. A renderer beside the stepping overlaps it only on a
+// core that is free; on a shared machine the "second core" may be someone else's.
+int idleCores();
+
 // "AMD EPYC 9R45 ..." from /proc/cpuinfo ("unknown CPU" where there is none).
 std::string cpuModelName();
 // The propice version, compiler and instruction set of the bond passes: a cached probe of
