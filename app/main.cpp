@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
                  "instruction set of the bond passes: best, scalar, sse4, avx2, avx512, neon, sve, "
                  "sve2 (default: the scene's simd key, else best; PROPICE_SIMD does the same)")
       ->check(CLI::IsMember(propice::simdTargetNames()));
+  bool noProbeCache = false;
+  cli.add_flag("--no-probe-cache", noProbeCache,
+               "time this machine again instead of reading the cached probe "
+               "(PROPICE_NO_PROBE_CACHE=1 does the same)");
   propice::app::CommandRegistry registry;
   propice::app::registerCommands(cli, registry);
   try {
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
   }
   // The model reads it when it is built, in whichever thread builds it.
   if (!simd.empty()) setenv(propice::kSimdEnvironmentVariable, simd.c_str(), 1);
+  // Read where the probe's cache options are made (core/run/probe_cache.hpp).
+  if (noProbeCache) setenv("PROPICE_NO_PROBE_CACHE", "1", 1);
   try {
     return registry.runSelected();
   } catch (const propice::InputError& e) {

@@ -70,8 +70,9 @@ TEST(GranularContact, FrictionOpposesSlipAndIsBoundedByCoulomb) {
 
 // Every kernel path yields as the reference: the partner-list rows and the lattice stencil,
 // each with the generic pass and the vector pass of every instruction set this CPU runs, in
-// double, over successive deformations (the plastic set carries over). An ice that crushes
-// walks the rows; this checks that dispatch as much as the arithmetic.
+// double, over successive deformations (the plastic set carries over, in the stencil's own
+// order and written back to State::plasticSet); this checks that dispatch and the write-back
+// as much as the arithmetic.
 TEST(Crushing, EveryKernelPathYieldsAsTheReference) {
   const auto brittle = test::modelFromToml(test::kBlock);
   // s_y = 1e-3 on this block (E about 3.6e10 Pa from its micromodulus).

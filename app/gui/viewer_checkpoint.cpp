@@ -11,6 +11,7 @@
 #include "app/gui/viewer_impl.hpp"
 #include "core/base/errors.hpp"
 #include "core/run/checkpoint.hpp"
+#include "core/run/probe_cache.hpp"
 
 namespace propice::gui {
 
@@ -84,6 +85,7 @@ void Viewer::Impl::openCheckpoint(const std::string& path) {
   BuildResult r;
   r.scene = c.model->scene;
   r.model = c.model;
+  r.probe = cachedProbe(probeKeyOf(r.scene), defaultProbeCacheOptions());  // its cost estimate
   openedPath = r.scene.sourcePath;  // a parameter edit after Reset rebuilds from the file
   frame = frameOf(*r.model);
   baseParameters = parametersOf(r.scene, frame);

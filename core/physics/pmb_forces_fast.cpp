@@ -478,7 +478,7 @@ Vec3 computeForcesFast(const Model& model, State& state, Precision precision, Si
 }
 
 Vec3 computeForcesFast(const Model& model, State& state, Precision precision) {
-  return computeForcesFast(model, state, precision, model.simd, BondLayout::Best);
+  return computeForcesFast(model, state, precision, model.simd, model.bondLayout);
 }
 
 UnbondedPairs::Record unbondedPairsRecord(const State& state) {

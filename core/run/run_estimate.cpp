@@ -20,6 +20,7 @@
 #include "core/model/state.hpp"
 #include "core/physics/pmb_forces.hpp"
 #include "core/run/snapshot.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice {
 
@@ -138,7 +139,7 @@ void bodiesOfRun(const Scene& scene, RunEstimate& e) {
 
 }  // namespace
 
-RunEstimate estimateRun(const Scene& scene, int threads) {
+RunEstimate estimateRun(const Scene& scene, int threads, const ProbeFigures* figures) {
   const IceSpec& ice = scene.ice;
   const PmbMaterial mat = makeMaterial(ice);
   RunEstimate e;
@@ -168,10 +169,28 @@ RunEstimate estimateRun(const Scene& scene, int threads) {
   e.dt_s = scene.time.dt ? *scene.time.dt : scene.time.safetyFactor * bound;
   e.steps = scene.time.steps ? static_cast<double>(*scene.time.steps)
                              : std::ceil(*scene.time.duration / e.dt_s - 1e-9);
-  const double bondsForThreads = std::min(e.bonds, 1e18);
-  e.threads = steppingThreadsFor(static_cast<std::size_t>(bondsForThreads), threads);
-  e.expectedWallTime_s = e.bonds * e.steps / (kBondUpdatesPerSecondPerThread * e.threads);
+  // A lattice block: the stencil can walk its bonds (an ice that crushes too).
+  e.stencilPossible = true;
+  if (figures) {
+    const SteppingPlan plan = planStepping(*figures, runSizeOf(e), threads);
+    e.threads = plan.threads;
+    e.layout = plan.layout;
+    e.expectedWallTime_s = plan.cost.expectedWallTime;
+  } else {
+    const double bondsForThreads = std::min(e.bonds, 1e18);
+    e.threads = steppingThreadsFor(static_cast<std::size_t>(bondsForThreads), threads);
+  }
   return e;
+}
+
+RunSize runSizeOf(const RunEstimate& e) {
+  RunSize s;
+  s.particles = e.particles;
+  s.bonds = e.bonds;
+  s.steps = e.steps;
+  s.dt = e.dt_s;
+  s.stencilPossible = e.stencilPossible;
+  return s;
 }
 
 double availableMemoryBytes() {
