@@ -83,7 +83,8 @@ int Viewer::run() {
             "\"worker_steps\": %llu, \"worker_steps_per_s\": %.2f, "
             "\"worker_bond_updates_per_s\": %.4g, \"omp_threads\": %d, "
             "\"mean_update_ms\": %.2f, \"mean_render_ms\": %.2f}\n",
-            m.session->scene.name.c_str(), m.session->cost.particles, m.session->cost.bonds,
+            m.session->scene.name.c_str(), m.session->model->particleCount(),
+            m.session->model->bonds.size(),
             m.view ? m.view->visibleParticleCount() : std::size_t{0}, m.window.framebufferWidth(),
             m.window.framebufferHeight(), m.frozen ? "true" : "false", seconds,
             m.frames - benchFrames, static_cast<double>(m.frames - benchFrames) / seconds,
