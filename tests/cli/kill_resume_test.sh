@@ -8,9 +8,10 @@ set -euo pipefail
 propice=$1 scene=$2 out=$3 trials=${4:-5}
 rm -rf "$out" && mkdir -p "$out"
 run=(--threads 1 --quiet)
-# A machine-probe cache of this test's own: the first run probes, every later one reads the
-# same figures and so takes the same bond layout as the uninterrupted run.
+# A machine-probe cache of this test's own, filled before the uninterrupted run is timed:
+# every run reads the same figures, takes the same bond layout, and pays no probe.
 export XDG_CACHE_HOME=$out/cache
+"$propice" inspect "$scene" > /dev/null
 
 whole_rows() {  # every line of loads.csv ends in a newline and has the header's columns
   python3 - "$1" <<'PY'
