@@ -2,8 +2,8 @@
 #include "app/exporters.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <vector>
 
@@ -17,12 +17,6 @@
 namespace propice::app {
 
 namespace {
-
-double processCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Renders snapshots of one model to numbered PNGs and, when possible, an mp4.
 class FrameExporter final : public SnapshotExporter, public FrameExporterStatus {
@@ -73,17 +67,18 @@ class FrameExporter final : public SnapshotExporter, public FrameExporterStatus 
   void write(const Snapshot& snapshot) override { writeFrame(snapshot, overlay_); }
   double timeOneOutput(const Snapshot& snapshot) override {
     // The first render builds VTK's pipelines and compiles the shaders; of the three after
-    // it the median, since one frame on a shared machine can be preempted. Counted in CPU
-    // seconds of the process, not wall: llvmpipe rasterizes on a thread per core, and what a
-    // frame takes from the stepping when no core is free is all of those threads' time.
+    // it the median, since one frame on a shared machine can be preempted.
     const std::string path = (std::filesystem::path(frameDir_) / ".frame-cost.png").string();
     std::vector<double> seconds;
     for (int k = 0; k < 4; ++k) {
-      const double start = processCpuSeconds();
+      const auto start = std::chrono::steady_clock::now();
       view_->update(snapshot, overlay_);
       view_->render(*context_);
       writer_.write(view_->renderWindow(), path);
-      if (k > 0) seconds.push_back(processCpuSeconds() - start);
+      if (k > 0) {
+        seconds.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      }
     }
     std::sort(seconds.begin(), seconds.end());
     std::error_code ec;
