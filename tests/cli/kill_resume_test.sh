@@ -10,6 +10,10 @@ set -euo pipefail
 propice=$1 scene=$2 out=$3 trials=${4:-5} threads=${5:-1}
 rm -rf "$out" && mkdir -p "$out"
 run=(--threads "$threads" --quiet)
+# A machine-probe cache of this test's own, filled before the uninterrupted run is timed:
+# every run reads the same figures, takes the same bond layout, and pays no probe.
+export XDG_CACHE_HOME=$out/cache
+"$propice" inspect "$scene" > /dev/null
 
 whole_rows() {  # every line of loads.csv ends in a newline and has the header's columns
   python3 - "$1" <<'PY'
