@@ -119,7 +119,8 @@ RigidBody makeRigidBody(const BodySpec& spec, double dx) {
   // Not much below the panels' size either: a large body of coarse panels (a sphere of 5 m
   // in 32 x 16 panels, at R / 64) put each triangle in a thousand cells, and the grid took
   // 12 s to build under the sanitizers; at a quarter of the mean panel extent a triangle
-  // spans some 4^3 cells. The shipped scenes' panels are too small for this floor to apply.
+  // spans some 4^3 cells. The floor applies only to panels more than 8 dx across: none of
+  // the shipped scenes' (docs/reliability.md).
   const Vec3 extent =
       body.mesh.vertices.empty() ? Vec3::Ones() : Vec3::Constant(body.boundingRadius);
   const double cell = std::max({2 * dx, extent.maxCoeff() / 64, 0.25 * meanPanelExtent(body.mesh)});

@@ -5,8 +5,11 @@
 // InputError; any other exception escapes and libFuzzer reports it as a crash. Past the
 // readers, a scene that parses goes through the run estimate and its refusal, and one that
 // the estimate calls small is built, with the heap it takes held to the estimate.
+#include <omp.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -104,7 +107,8 @@ void fuzzGeometry(const std::string& text) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // One OpenMP thread: the build is then deterministic and the heap hooks see one thread.
-  setenv("OMP_NUM_THREADS", "1", 1);
+  // (libgomp has read OMP_NUM_THREADS before main, so setting the variable here is too late.)
+  omp_set_num_threads(1);
   return 0;
 }
 

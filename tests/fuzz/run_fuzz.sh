@@ -13,7 +13,7 @@ mkdir -p "$work/corpus"
 # A small quarantine and short allocation stacks halve the time an input takes (the heap's
 # fresh pages and its stack depot were half of it); reports keep their full stack.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:quarantine_size_mb=16:malloc_context_size=4}
-OMP_WAIT_POLICY=PASSIVE UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   "$fuzzer" "$work/corpus" "$seeds" -dict="$build/tests/fuzz/fuzz_inputs.dict" \
   -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
   -artifact_prefix="$work/" -print_final_stats=1 "$@"
