@@ -13,7 +13,7 @@ set_tests_properties(cli.readme_commands cli.memory_refusal PROPERTIES LABELS cl
 add_test(NAME cli.kill_resume
          COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/kill_resume_test.sh $<TARGET_FILE:propice>
                  ${CMAKE_CURRENT_LIST_DIR}/mini_milling.toml ${PROPICE_CLI_TEST_OUT}/kill 5)
-# The same at two stepping threads (OpenMP), three kills: the force loops split the particles
+# The same at two stepping threads (OpenMP), three trials: the force loops split the particles
 # in fixed blocks and sum each particle's bonds in one thread, so the sums do not depend on
 # timing (docs/reliability.md).
 add_test(NAME cli.kill_resume_2threads

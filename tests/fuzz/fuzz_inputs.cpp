@@ -35,9 +35,9 @@ const std::string kSceneName = std::string(PROPICE_ASSET_DIR) + "/scenes/fuzz-in
 constexpr double kReadHeapBytes = 64e6;
 
 // Only models this small are built: with the sanitizers a build of a few hundred particles
-// takes about a millisecond, of 2,000 several, and the builds then took most of the fuzzer's
-// time (1,300 inputs per CPU second with this bound). The heap of the build is held to the
-// estimate; kBuildEstimateBytes keeps out the small blocks with very many bonds.
+// takes about a millisecond, of 2,000 several, and at 2,000 the builds took most of the
+// fuzzer's time. The heap of the build is held to the estimate; kBuildEstimateBytes keeps out
+// the small blocks with very many bonds.
 constexpr double kBuildParticles = 500;
 constexpr double kBuildEstimateBytes = 64e6;
 // What a build may take beyond the estimate's model part (memoryBytes less the process's
@@ -94,8 +94,8 @@ void fuzzScene(const std::string& text, const std::vector<std::string>& override
 void fuzzGeometry(const std::string& text) {
   try {
     const PropellerGeometry g = parsePropellerGeometry(text, "fuzz-propeller.toml");
-    // The coarsest mesh the scene keys allow (radial_panels and chordwise_panels >= 2, the
-    // mesh itself needs 3 chordwise): a geometry that passes its checks must mesh.
+    // The coarsest mesh the scene keys allow (radial_panels 2, chordwise_panels 3): a
+    // geometry that passes its checks must mesh.
     buildPropellerMesh(g, 2, 3);
   } catch (const InputError&) {
   }
