@@ -73,7 +73,15 @@ done
 
 echo "Ctrl-C"
 dir=$out/interrupted
-kill_after INT "$(moment 0.1 0.9)" - "$propice" run "$scene" --out "$dir" "${run[@]}"
+# A run that ends before the signal (the machine less loaded than when the uninterrupted run
+# was timed) is tried again at an earlier moment.
+delay=$(moment 0.1 0.9)
+for _ in 1 2 3 4; do
+  rm -rf "$dir"
+  kill_after INT "$delay" - "$propice" run "$scene" --out "$dir" "${run[@]}"
+  grep -q '"complete": false' "$dir/summary.json" && break
+  delay=$(moment 0.1 0.4)
+done
 grep -q '"complete": false' "$dir/summary.json"
 whole_rows "$dir/loads.csv"
 "$propice" resume "$dir"
