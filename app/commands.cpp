@@ -151,8 +151,11 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
     if (!runArgs->camera.empty()) overrides.push_back("output.camera=" + runArgs->camera);
     const Scene scene = loadScene(runArgs->run.scenePath, overrides);
     RunArgs args = *runArgs;
+    // Before anything large is allocated, and before the machine probe (which may take a
+    // second): a scene that cannot fit is refused in a moment.
+    refuseWhatCannotFit(scene, estimateRun(scene, requestedThreads(args.run.threads)),
+                        availableMemoryBytes(), runArgs->force);
     args.run.probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
-    // Before anything large is allocated: a scene that cannot fit is refused in a moment.
     const RunEstimate estimate =
         estimateRun(scene, requestedThreads(args.run.threads), &args.run.probe);
     refuseUnfitRun(scene, estimate, availableMemoryBytes(), runArgs->force);

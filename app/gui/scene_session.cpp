@@ -18,6 +18,9 @@ BuildResult buildFromFile(const std::string& path, const std::vector<std::string
   BuildResult r;
   try {
     r.scene = loadScene(path, overrides);
+    // A scene that cannot fit is refused before the machine probe, which may take a second.
+    refuseWhatCannotFit(r.scene, estimateRun(r.scene, requestedThreads(0)), availableMemoryBytes(),
+                        false);
     r.probe = cachedProbe(probeKeyOf(r.scene), defaultProbeCacheOptions());
     // As the batch tool, before anything large is allocated (a dx typed in the parameter
     // editor can ask for terabytes); the GUI's runs go on past their end, so no time bound.
@@ -37,8 +40,8 @@ Session::Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& pr
     : scene(std::move(s)), model(std::move(m)) {
   // As the batch tool: the thread count asked for (a checkpoint's), else OMP_NUM_THREADS when
   // set, else the thread count the probe finds faster for this model.
-  const SteppingPlan plan = planStepping(probe, runSizeOf(*model), requestedThreads(threadsAsked),
-                                         {}, model->bondLayout);
+  const SteppingPlan plan =
+      planStepping(probe, runSizeOf(*model), requestedThreads(threadsAsked), {}, model->bondLayout);
   threads = plan.threads;
   cost = plan.cost;
   why = plan.why;

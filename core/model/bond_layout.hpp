@@ -5,7 +5,8 @@
 
 namespace propice {
 
-// Best: the lattice stencil wherever the model's bonds are one, else the partner-list rows. Rows: the partner-list rows always.
+// Best: the lattice stencil wherever the model's bonds are one, else the partner-list rows. Rows:
+// the partner-list rows always.
 enum class BondLayout { Best, Rows };
 
 }  // namespace propice

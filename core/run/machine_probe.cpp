@@ -58,9 +58,8 @@ std::string probeToml(const ProbeKey& key, const int sites[3], bool plate) {
                 "safety_factor = 0.8\n"
                 "steps = 1000\n",
                 key.precision == Precision::Float ? "float" : "double", simdTargetName(key.simd),
-                sites[0] * kProbeDx,
-                sites[1] * kProbeDx, sites[2] * kProbeDx, kProbeDx, key.horizonFactor,
-                key.crushes ? "compressive_strength = 5e6\n" : "");
+                sites[0] * kProbeDx, sites[1] * kProbeDx, sites[2] * kProbeDx, kProbeDx,
+                key.horizonFactor, key.crushes ? "compressive_strength = 5e6\n" : "");
   std::string toml = text;
   if (plate) {
     // Clear of the ice at t = 0, but its bounding sphere holds every particle: each one is a
@@ -124,9 +123,8 @@ Timed timeBlock(const Model& model, bool steps = true) {
   if (stencil) {
     State lattice = makeInitialState(model);
     perturb(model, lattice);
-    t.stencil_s = medianCall_s([&] {
-      computeForcesFast(model, lattice, precision, model.simd, BondLayout::Best);
-    });
+    t.stencil_s = medianCall_s(
+        [&] { computeForcesFast(model, lattice, precision, model.simd, BondLayout::Best); });
     t.kernelOfStep_s = t.stencil_s;
   }
   if (!steps) return t;

@@ -4,10 +4,10 @@
 // constant measured once on another machine: on a 2-core AVX2 machine that constant was off
 // by 5-14x, and there the partner-list rows beat the stencil that was always chosen.
 #pragma once
-#include "core/base/simd_target.hpp"
 #include <string>
 #include <vector>
 
+#include "core/base/simd_target.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice {
