@@ -145,43 +145,11 @@ HWY_AFTER_NAMESPACE();
 namespace propice {
 
 RowPassDouble vectorRowPassDouble(SimdTarget target) {
-  switch (target) {
-    case SimdTarget::Avx512:
-      return HWY_CHOOSE_AVX3(rowPassOnDoubles);
-    case SimdTarget::Avx2:
-      return HWY_CHOOSE_AVX2(rowPassOnDoubles);
-    case SimdTarget::Sse4:
-      return HWY_CHOOSE_SSE4(rowPassOnDoubles);
-    case SimdTarget::Neon:
-      return HWY_CHOOSE_NEON(rowPassOnDoubles);
-    case SimdTarget::Sve:
-      return HWY_CHOOSE_SVE(rowPassOnDoubles);
-    case SimdTarget::Sve2:
-      return HWY_CHOOSE_SVE2(rowPassOnDoubles);
-    case SimdTarget::Scalar:
-      break;
-  }
-  return nullptr;
+  return passOfTarget<RowPassDouble>(target, PROPICE_EACH_TARGET(rowPassOnDoubles));
 }
 
 RowPassFloat vectorRowPassFloat(SimdTarget target) {
-  switch (target) {
-    case SimdTarget::Avx512:
-      return HWY_CHOOSE_AVX3(rowPassOnFloats);
-    case SimdTarget::Avx2:
-      return HWY_CHOOSE_AVX2(rowPassOnFloats);
-    case SimdTarget::Sse4:
-      return HWY_CHOOSE_SSE4(rowPassOnFloats);
-    case SimdTarget::Neon:
-      return HWY_CHOOSE_NEON(rowPassOnFloats);
-    case SimdTarget::Sve:
-      return HWY_CHOOSE_SVE(rowPassOnFloats);
-    case SimdTarget::Sve2:
-      return HWY_CHOOSE_SVE2(rowPassOnFloats);
-    case SimdTarget::Scalar:
-      break;
-  }
-  return nullptr;
+  return passOfTarget<RowPassFloat>(target, PROPICE_EACH_TARGET(rowPassOnFloats));
 }
 
 }  // namespace propice

@@ -208,43 +208,11 @@ HWY_AFTER_NAMESPACE();
 namespace propice {
 
 StencilPassDouble vectorStencilPassDouble(SimdTarget target) {
-  switch (target) {
-    case SimdTarget::Avx512:
-      return HWY_CHOOSE_AVX3(stencilPassOnDoubles);
-    case SimdTarget::Avx2:
-      return HWY_CHOOSE_AVX2(stencilPassOnDoubles);
-    case SimdTarget::Sse4:
-      return HWY_CHOOSE_SSE4(stencilPassOnDoubles);
-    case SimdTarget::Neon:
-      return HWY_CHOOSE_NEON(stencilPassOnDoubles);
-    case SimdTarget::Sve:
-      return HWY_CHOOSE_SVE(stencilPassOnDoubles);
-    case SimdTarget::Sve2:
-      return HWY_CHOOSE_SVE2(stencilPassOnDoubles);
-    case SimdTarget::Scalar:
-      break;
-  }
-  return nullptr;
+  return passOfTarget<StencilPassDouble>(target, PROPICE_EACH_TARGET(stencilPassOnDoubles));
 }
 
 StencilPassFloat vectorStencilPassFloat(SimdTarget target) {
-  switch (target) {
-    case SimdTarget::Avx512:
-      return HWY_CHOOSE_AVX3(stencilPassOnFloats);
-    case SimdTarget::Avx2:
-      return HWY_CHOOSE_AVX2(stencilPassOnFloats);
-    case SimdTarget::Sse4:
-      return HWY_CHOOSE_SSE4(stencilPassOnFloats);
-    case SimdTarget::Neon:
-      return HWY_CHOOSE_NEON(stencilPassOnFloats);
-    case SimdTarget::Sve:
-      return HWY_CHOOSE_SVE(stencilPassOnFloats);
-    case SimdTarget::Sve2:
-      return HWY_CHOOSE_SVE2(stencilPassOnFloats);
-    case SimdTarget::Scalar:
-      break;
-  }
-  return nullptr;
+  return passOfTarget<StencilPassFloat>(target, PROPICE_EACH_TARGET(stencilPassOnFloats));
 }
 
 }  // namespace propice

@@ -14,4 +14,30 @@ RowPassFloat vectorRowPassFloat(SimdTarget target);
 StencilPassDouble vectorStencilPassDouble(SimdTarget target);
 StencilPassFloat vectorStencilPassFloat(SimdTarget target);
 
+// For the Highway sources: the per-target function `f` of `target` (nullptr where the build
+// has none), from the six pointers HWY_CHOOSE_* gives in PROPICE_EACH_TARGET's order.
+template <class F>
+F passOfTarget(SimdTarget target, F avx512, F avx2, F sse4, F neon, F sve, F sve2) {
+  switch (target) {
+    case SimdTarget::Avx512:
+      return avx512;
+    case SimdTarget::Avx2:
+      return avx2;
+    case SimdTarget::Sse4:
+      return sse4;
+    case SimdTarget::Neon:
+      return neon;
+    case SimdTarget::Sve:
+      return sve;
+    case SimdTarget::Sve2:
+      return sve2;
+    case SimdTarget::Scalar:
+      break;
+  }
+  return nullptr;
+}
+#define PROPICE_EACH_TARGET(f)                                                    \
+  HWY_CHOOSE_AVX3(f), HWY_CHOOSE_AVX2(f), HWY_CHOOSE_SSE4(f), HWY_CHOOSE_NEON(f), \
+      HWY_CHOOSE_SVE(f), HWY_CHOOSE_SVE2(f)
+
 }  // namespace propice
