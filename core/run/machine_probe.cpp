@@ -7,6 +7,7 @@
 #include "core/run/machine_probe.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <sstream>
 
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
@@ -99,6 +101,27 @@ double medianCall_s(const std::function<void()>& f) {
   }
   std::nth_element(batches.begin(), batches.begin() + 2, batches.end());
   return batches[2];
+}
+
+// The busy time of all cores since boot (/proc/stat's first line: user, nice, system, irq,
+// softirq and steal jiffies) in seconds; < 0 where there is no /proc/stat.
+double machineBusy_s() {
+  std::ifstream in("/proc/stat");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("cpu ", 0) != 0) return -1;
+  std::istringstream fields(line.substr(4));
+  double user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
+  if (!(fields >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal)) return -1;
+  const long tick = sysconf(_SC_CLK_TCK);
+  return tick > 0 ? (user + nice + system + irq + softirq + steal) / static_cast<double>(tick) : -1;
+}
+
+// This process's CPU time, all threads, in seconds.
+double ownCpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  return seconds(u.ru_utime) + seconds(u.ru_stime);
 }
 
 struct Timed {
@@ -198,8 +221,13 @@ const ThreadCosts& costsAt(const ProbeFigures& figures, int threads) {
   return *best;
 }
 
+bool probeTakenUnderLoad(const ProbeFigures& figures) {
+  return figures.otherBusyCores > kBusyProbeCores;
+}
+
 ProbeFigures probeMachine(const ProbeKey& key) {
   const auto start = Clock::now();
+  const double busyBefore = machineBusy_s(), ownBefore = ownCpu_s();
   ProbeFigures f;
   f.key = key;
   f.cpu = cpuModelName();
@@ -217,6 +245,12 @@ ProbeFigures probeMachine(const ProbeKey& key) {
   if (cores > 1) f.byThreads.push_back(probeAt(cores, *large, *small, *huge, *plate));
   omp_set_num_threads(before);
   f.probe_s = secondsSince(start);
+  const double busyAfter = machineBusy_s();
+  if (busyBefore >= 0 && busyAfter >= 0 && f.probe_s > 0) {
+    // Jiffies are 10 ms: over a probe of ~0.7 s the figure is good to a few hundredths.
+    const double others = (busyAfter - busyBefore) - (ownCpu_s() - ownBefore);
+    f.otherBusyCores = std::max(0.0, others / f.probe_s);
+  }
   return f;
 }
 

@@ -58,7 +58,16 @@ struct ProbeFigures {
   double largeBonds = 0;   // and of the larger block
   double probe_s = 0;      // wall time the probe took
   bool fromCache = false;  // read back from the cache, not measured in this process
+  // The cores other processes kept busy, on average, while the probe ran (steal time of a
+  // virtual machine included); < 0: not known (no /proc/stat). A probe that shared its cores
+  // times the load as well as the machine: 2 threads then look no faster than 1.
+  double otherBusyCores = -1;
 };
+
+// Other processes' use of the cores above which a probe's figures describe the load of the
+// moment rather than the machine: they are used for this run, but not cached.
+constexpr double kBusyProbeCores = 0.25;
+bool probeTakenUnderLoad(const ProbeFigures& figures);
 
 // The costs at `threads`: the probed entry with the most threads not above it (a count above
 // the cores probed gains nothing more).

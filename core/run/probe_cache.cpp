@@ -27,6 +27,7 @@ nlohmann::json keyJson(const ProbeKey& k) {
 nlohmann::json entryJson(const ProbeFigures& f) {
   nlohmann::json e = keyJson(f.key);
   e["probe_s"] = f.probe_s;
+  e["other_busy_cores"] = f.otherBusyCores;
   e["bonds"] = f.bonds;
   e["large_bonds"] = f.largeBonds;
   nlohmann::json threads = nlohmann::json::array();
@@ -56,6 +57,7 @@ ProbeFigures figuresOf(const nlohmann::json& e, const ProbeKey& key) {
   f.probe_s = cost(e, "probe_s");
   f.bonds = cost(e, "bonds");
   f.largeBonds = cost(e, "large_bonds");
+  f.otherBusyCores = e.value("other_busy_cores", -1.0);
   for (const nlohmann::json& t : e.at("by_threads")) {
     ThreadCosts c;
     c.threads = t.at("threads").get<int>();
@@ -164,12 +166,18 @@ bool writeProbeCache(const std::string& path, const ProbeFigures& figures) {
   return false;
 }
 
+bool cacheUnlessTakenUnderLoad(const std::string& path, const ProbeFigures& figures) {
+  // A probe that shared the cores with other work would fix this moment's load in the cache
+  // (on a build machine it chose 1 thread for every later run); the next run probes again.
+  return !probeTakenUnderLoad(figures) && writeProbeCache(path, figures);
+}
+
 ProbeFigures cachedProbe(const ProbeKey& key, const ProbeCacheOptions& options) {
   if (!options.path.empty() && !options.reprobe) {
     if (auto cached = readProbeCache(options.path, key, cpuModelName(), buildId())) return *cached;
   }
   ProbeFigures f = probeMachine(key);
-  if (!options.path.empty()) writeProbeCache(options.path, f);
+  if (!options.path.empty()) cacheUnlessTakenUnderLoad(options.path, f);
   return f;
 }
 

@@ -94,7 +94,18 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
         why += " (with the frames: " + ms(o.expectedWallTime / size.steps) + ")";
     }
   }
-  why += figures.fromCache ? " (machine probe, cached)" : " (machine probe)";
+  if (figures.fromCache) {
+    why += " (machine probe, cached)";
+  } else if (probeTakenUnderLoad(figures)) {
+    char busy[160];
+    std::snprintf(busy, sizeof busy,
+                  " (machine probe, taken while other processes kept %.1f cores busy: not "
+                  "cached, the next run probes again)",
+                  figures.otherBusyCores);
+    why += busy;
+  } else {
+    why += " (machine probe)";
+  }
   best.why = why;
   return best;
 }
@@ -109,6 +120,8 @@ nlohmann::json steppingJson(const SteppingPlan& plan, const ProbeFigures& figure
   probe["build"] = figures.build;
   probe["from_cache"] = figures.fromCache;
   probe["probe_s"] = figures.probe_s;
+  probe["other_busy_cores"] =
+      figures.otherBusyCores >= 0 ? nlohmann::json(figures.otherBusyCores) : nlohmann::json();
   probe["horizon_factor"] = figures.key.horizonFactor;
   probe["crushes"] = figures.key.crushes;
   probe["precision"] = figures.key.precision == Precision::Float ? "float" : "double";
