@@ -79,6 +79,41 @@ TEST(AbsorbingFaces, BadFacesAreRefusedByName) {
   }
 }
 
+// absorbing_thickness fixes the layer in metres: the same particles at two spacings' worth of
+// horizons, where absorbing_horizons would scale it with dx. Given with absorbing_horizons, it
+// is refused by name.
+TEST(AbsorbingFaces, ThicknessInMetresHoldsAcrossSpacings) {
+  const auto layerDepth = [](const std::string& dx, const std::string& layer) {
+    const auto model = test::modelFromToml(
+        test::miniMillingScene(""), {"ice.size=[0.06, 0.12, 0.06]", "ice.center=[0.036, 0.0, 0.16]",
+                                     "ice.dx=" + dx, "boundary.absorbing_faces=[\"+y\"]", layer});
+    double yMax = -1e9, deepest = 0;
+    for (const Vec3& p : model->reference) yMax = std::max(yMax, p.y());
+    for (std::size_t i = 0; i < model->particleCount(); ++i) {
+      if (model->absorbRate[i] > 0) deepest = std::max(deepest, yMax - model->reference[i].y());
+    }
+    return deepest;  // the innermost damped particle's depth below the +y face
+  };
+  const double coarse = layerDepth("0.005", "boundary.absorbing_thickness=0.02");
+  const double fine = layerDepth("0.0025", "boundary.absorbing_thickness=0.02");
+  EXPECT_LT(coarse, 0.02);
+  EXPECT_GT(coarse, 0.02 - 0.005 - 1e-9);
+  EXPECT_LT(fine, 0.02);
+  EXPECT_GT(fine, 0.02 - 0.0025 - 1e-9);
+  // In horizons, the layer halves with dx.
+  const double coarseHorizons = layerDepth("0.005", "boundary.absorbing_horizons=1");
+  const double fineHorizons = layerDepth("0.0025", "boundary.absorbing_horizons=1");
+  EXPECT_LT(fineHorizons, 0.6 * coarseHorizons);
+  try {
+    test::modelFromToml(test::miniMillingScene(""),
+                        {"boundary.absorbing_faces=[\"+y\"]", "boundary.absorbing_horizons=2",
+                         "boundary.absorbing_thickness=0.02"});
+    ADD_FAILURE() << "both keys accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("boundary.absorbing_thickness"), std::string::npos);
+  }
+}
+
 namespace {
 // A Gaussian velocity pulse from the middle of an elastic bar: its two halves run to the end
 // faces and, if those reflect, back through the bar. Returns the energy left in the bar after

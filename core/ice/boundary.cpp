@@ -39,7 +39,7 @@ std::vector<float> absorbingFaceRates(const BoundarySpec& boundary, const IceSpe
                                       const std::vector<Vec3>& reference,
                                       const std::vector<std::uint8_t>& held, double horizon) {
   if (boundary.absorbingFaces.empty() || reference.empty()) return {};
-  const double thickness = boundary.absorbingHorizons * horizon;
+  const double thickness = boundary.absorbingLayerThickness(horizon);
   const double peak = gradedLayerPeakRate(ice, thickness, boundary.absorbingReflection);
   std::vector<float> rate(reference.size(), 0.0f);
   for (const std::string& face : boundary.absorbingFaces) {

@@ -158,8 +158,14 @@ BoundarySpec readBoundary(std::optional<TableReader> r) {
                        "names the held face " + face + "; a face is held or absorbing, not both");
     }
   }
+  if (r->has("absorbing_horizons") && r->has("absorbing_thickness")) {
+    throw InputError(r->where("absorbing_thickness"),
+                     "is given with absorbing_horizons; give the layer's thickness one way: in "
+                     "metres (absorbing_thickness) or in horizons (absorbing_horizons)");
+  }
   b.absorbingHorizons =
       r->number("absorbing_horizons", BoundarySpec{}.absorbingHorizons, 0, 100, true);
+  b.absorbingThickness = r->optionalNumber("absorbing_thickness", 1e-6, 100);
   b.absorbingReflection =
       r->number("absorbing_reflection", BoundarySpec{}.absorbingReflection, 0, 0.999, true);
   r->finish();

@@ -96,7 +96,15 @@ struct BoundarySpec {
   // every face free or held, reflecting what reaches it.
   std::vector<std::string> absorbingFaces;
   double absorbingHorizons = 3;
+  // The layer's thickness in metres instead, whatever dx: a resolution study then changes the
+  // discretization and not the model (in horizons the layer of a coarse run reached into the
+  // cut and took a fifth of the propeller's work; docs/milling-physics.md).
+  std::optional<double> absorbingThickness;
   double absorbingReflection = 0.01;
+  // The layer's thickness for a horizon of `horizon` [m].
+  double absorbingLayerThickness(double horizon) const {
+    return absorbingThickness ? *absorbingThickness : absorbingHorizons * horizon;
+  }
 };
 
 struct BodySpec {
