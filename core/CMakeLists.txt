@@ -39,5 +39,13 @@ target_link_libraries(propice_core INTERFACE propice_core_analysis)
 
 # The vector bond passes (core/physics/pmb_*_vector.cpp) are Highway sources compiled for every
 # target of the architecture in one file each (foreach_target.h), no -march needed. SSSE3 is
-# left out: every x86-64 CPU that has it but not SSE4 is older than 2008.
-target_compile_definitions(propice_core_base PUBLIC HWY_DISABLED_TARGETS=HWY_SSSE3)
+# left out: every x86-64 CPU that has it but not SSE4 is older than 2008. On Arm, Highway's
+# fixed-width SVE_256 and SVE2_128 are left out: the passes dispatch to SVE and SVE2
+# (pmb_vector_passes.hpp), which run at every vector length, so those two would be compiled
+# for nothing.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  target_compile_definitions(propice_core_base PUBLIC
+                             "HWY_DISABLED_TARGETS=(HWY_SVE_256|HWY_SVE2_128)")
+else()
+  target_compile_definitions(propice_core_base PUBLIC HWY_DISABLED_TARGETS=HWY_SSSE3)
+endif()

@@ -8,6 +8,7 @@
 
 #include "core/physics/pmb_forces.hpp"
 #include "core/physics/pmb_row_pass.hpp"
+#include "core/physics/pmb_vector_passes.hpp"
 #include "core/physics/unbonded_pairs.hpp"
 #include "kernel_test_support.hpp"
 #include "test_support.hpp"
@@ -110,8 +111,8 @@ TEST(PmbFast, VectorRowPassesEqualGenericOne) {
     }
     EXPECT_LT(worst, 1e-5 * scale);  // measured 1e-7: a few float ulps of the largest force
     EXPECT_EQ(floatVector.broken, floatGeneric.broken);
-    std::printf("%s row pass vs generic, float: max |dF| / max |F| = %.2e\n",
-                simdTargetName(target), worst / scale);
+    std::printf("%s (%u double lanes) row pass vs generic, float: max |dF| / max |F| = %.2e\n",
+                simdTargetName(target), vectorDoubleLanes(target), worst / scale);
   }
   if (vectorTargets == 0) GTEST_SKIP() << "this build or CPU has no vector target";
 }

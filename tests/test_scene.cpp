@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -168,6 +169,7 @@ TEST(Scene, SimdKeyIsCheckedAndResolved) {
   const std::vector<SimdTarget> runnable = runnableSimdTargets();
   ASSERT_FALSE(runnable.empty());
   EXPECT_EQ(runnable.back(), SimdTarget::Scalar);
+  std::printf("runnable SIMD targets: %s\n", runnableSimdTargetList().c_str());
   EXPECT_EQ(resolveSimdTarget("scalar", "block.toml: simd"), SimdTarget::Scalar);
   for (const std::string& name : simdTargetNames()) {
     if (name == "best") continue;

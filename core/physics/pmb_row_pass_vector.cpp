@@ -136,6 +136,9 @@ void rowPassOnDoubles(const RowInput<double>& in, RowOutput<double>& out) {
 void rowPassOnFloats(const RowInput<float>& in, RowOutput<float>& out) {
   rowPassLanes(in, out);
 }
+unsigned doubleLanes() {
+  return static_cast<unsigned>(hn::Lanes(hn::ScalableTag<double>()));
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace propice
@@ -150,6 +153,12 @@ RowPassDouble vectorRowPassDouble(SimdTarget target) {
 
 RowPassFloat vectorRowPassFloat(SimdTarget target) {
   return passOfTarget<RowPassFloat>(target, PROPICE_EACH_TARGET(rowPassOnFloats));
+}
+
+unsigned vectorDoubleLanes(SimdTarget target) {
+  using Lanes = unsigned (*)();
+  const Lanes lanes = passOfTarget<Lanes>(target, PROPICE_EACH_TARGET(doubleLanes));
+  return lanes ? lanes() : 0;
 }
 
 }  // namespace propice

@@ -13,6 +13,10 @@ RowPassDouble vectorRowPassDouble(SimdTarget target);
 RowPassFloat vectorRowPassFloat(SimdTarget target);
 StencilPassDouble vectorStencilPassDouble(SimdTarget target);
 StencilPassFloat vectorStencilPassFloat(SimdTarget target);
+// The doubles one vector of `target` holds on this CPU (SVE: the CPU's vector length; the
+// passes take at most 16 or a lane group of them), 0 where the build has no such target: so
+// that the tests can say at which width a scalable target ran.
+unsigned vectorDoubleLanes(SimdTarget target);
 
 // For the Highway sources: the per-target function `f` of `target` (nullptr where the build
 // has none), from the six pointers HWY_CHOOSE_* gives in PROPICE_EACH_TARGET's order.
