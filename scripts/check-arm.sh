@@ -44,10 +44,12 @@ tests="$build/tests/propice_tests"
 # below they compare every target it runs with the scalar reference.
 simd="PmbFast.VectorRowPassesEqualGenericOne:LatticeStencil.KernelEqualsReferenceAndRowsToRoundOff"
 simd="$simd:Crushing.EveryKernelPathYieldsAsTheReference:Scene.SimdKeyIsCheckedAndResolved"
-# The rest of the unit tests, once, on the widest default CPU, except the long runs (as in the
-# sanitizer job of .ci/run) and the ones that time or count threads, which emulation distorts.
-slow="ValidationHertz*:ValidationHertzStudy*:Crushing.UniaxialCompression*:Dynamics.ElasticPulse*"
-slow="$slow:Dynamics.EnergyDrift*"
+# The other tests of the same kernels, the scene reader and the model, once on the default
+# -cpu max (SVE2 at 512 bits). The rest of the suite (dynamics, contact, runs, studies)
+# reaches the passes only through whole runs, which take tens of minutes under emulation; it
+# runs natively in the other CI steps.
+others="PmbFast.*:LatticeStencil.*:Pmb.*:Scene.*:Model.*"
+others="$others:-$simd"
 
 # qemu CPU, the SVE vector length it gives in bits (0: no SVE), the targets expected.
 cpus=(
@@ -92,13 +94,13 @@ for entry in "${cpus[@]}"; do
   fi
 done
 
-out="$log/rest.txt"
+out="$log/others.txt"
 start=$SECONDS
-if ! run max "-$simd:$slow" "$out"; then
-  echo "check-arm: FAILED, the other unit tests on -cpu max: $out" >&2
+if ! run max "$others" "$out"; then
+  echo "check-arm: FAILED, the other kernel and scene tests on -cpu max: $out" >&2
   grep -E "Failure|FAILED" "$out" | head -20 >&2 || true
   failed=1
 fi
-echo "check-arm: -cpu max, the other unit tests: $(grep -o '\[  PASSED  \] [0-9]* tests' "$out" ||
+echo "check-arm: -cpu max, the other kernel and scene tests: $(grep -o '\[  PASSED  \] [0-9]* tests' "$out" ||
   echo '0 tests passed'); $((SECONDS - start)) s"
 exit "$failed"

@@ -10,7 +10,10 @@
 // Masked-off lanes may address up to one lane group before or after a buffer: targets
 // without masked loads (SSE4, NEON) read them whole (vector_lanes-inl.hpp maskedLoad), so
 // every buffer the pass reads has kStencilGuard elements on each side (stencil_bond_loop.cpp).
-// Masked stores write lane by lane there, never a neighbour's element.
+// Masked stores: AVX2, AVX-512 and SVE store the lanes of the mask only, SSE4 lane by lane;
+// NEON's (Highway 1.0) loads the whole vector, blends and stores it whole, writing the other
+// lanes' own values back. That is safe because every buffer the pass stores to is the
+// thread's own: its accumulators with their guards, the plastic sets of its own lane groups.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/physics/pmb_stencil_pass_vector.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -26,7 +29,8 @@ namespace HWY_NAMESPACE {
 
 // Loads and stores of a task's lanes: whole vectors when every lane takes part, as in most
 // tasks inside the block, since AVX2's masked store (vmaskmov) costs several times a plain one
-// on the AMD cores this was measured on, and SSE4 and NEON store masked lanes one by one.
+// on the AMD cores this was measured on, SSE4 stores masked lanes one by one and NEON loads,
+// blends and stores the whole vector.
 template <class D>
 HWY_INLINE hn::Vec<D> loadLanes(bool whole, hn::Mask<D> m, D d, const hn::TFromD<D>* p) {
   return whole ? hn::LoadU(d, p) : maskedLoad(m, d, p);

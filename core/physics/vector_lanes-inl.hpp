@@ -98,9 +98,10 @@ HWY_INLINE hn::Vec<D> inverseSqrt(D d, hn::Vec<D> a) {
 }
 
 // The lanes of p where m is set, zero elsewhere, from any address. AVX2 and AVX-512 load
-// only those lanes; the other targets' MaskedLoad (Highway 1.0) is an aligned whole load, so
-// there the whole vector is loaded unaligned and masked after: the buffers have guard
-// elements for the lanes that lie outside them (pmb_stencil_pass.hpp, kStencilGuard).
+// only those lanes; SSE4's and NEON's MaskedLoad (Highway 1.0) is an aligned whole load, so
+// there, and on SVE alike (its vectors are capped at a lane group, 16 lanes at most), the
+// whole vector is loaded unaligned and masked after: the buffers have guard elements for the
+// lanes that lie outside them (pmb_stencil_pass.hpp, kStencilGuard).
 template <class D>
 HWY_INLINE hn::Vec<D> maskedLoad(hn::Mask<D> m, D d, const hn::TFromD<D>* p) {
 #if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2
