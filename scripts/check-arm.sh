@@ -67,11 +67,13 @@ run() {  # cpu, gtest filter, log file
   # The C and C++ runtime (libc, libstdc++, libgomp) from the cross toolchain's sysroot, the one
   # the tests were linked against; Highway and toml++ from the arm64 multiarch directories. The
   # arm64 libc6 there may be a newer build than the sysroot's dynamic loader, and the two mixed
-  # hang in pthread_create (the tests' first OpenMP region).
+  # hang in pthread_create (the tests' first OpenMP region). A run that hangs fails after
+  # 10 min (each takes under a minute).
   OMP_WAIT_POLICY=PASSIVE OMP_NUM_THREADS=2 QEMU_LD_PREFIX="$sysroot" \
     QEMU_SET_ENV="LD_LIBRARY_PATH=$sysroot/lib" \
-    nice -n 10 qemu-aarch64 -cpu "$1" "$tests" --gtest_filter="$2" > "$3" 2>&1
+    nice -n 10 timeout 600 qemu-aarch64 -cpu "$1" "$tests" --gtest_filter="$2" > "$3" 2>&1
 }
+passed() { grep -o '\[  PASSED  \] [0-9]* tests' "$1" || echo 'no test passed'; }
 failed=0
 for entry in "${cpus[@]}"; do
   IFS='|' read -r cpu bits expected <<< "$entry"
@@ -86,8 +88,7 @@ for entry in "${cpus[@]}"; do
   lanes=$(sed -n 's/^\([a-z0-9]*\) (\([0-9]*\) double lanes) row pass.*$/\1 \2/p' "$out" |
     paste -sd, | sed 's/,/, /g')
   echo "check-arm: -cpu $cpu: SVE ${bits} bits; ran: ${runnable:-?}; doubles per vector:" \
-    "${lanes:-none}; $(grep -o '\[  PASSED  \] [0-9]* tests' "$out" || echo '0 tests passed');" \
-    "$((SECONDS - start)) s"
+    "${lanes:-none}; $(passed "$out"); $((SECONDS - start)) s"
   if [[ $runnable != "$expected" ]]; then
     echo "check-arm: -cpu $cpu runs \"$runnable\", expected \"$expected\"" >&2
     failed=1
@@ -101,6 +102,5 @@ if ! run max "$others" "$out"; then
   grep -E "Failure|FAILED" "$out" | head -20 >&2 || true
   failed=1
 fi
-echo "check-arm: -cpu max, the other kernel and scene tests: $(grep -o '\[  PASSED  \] [0-9]* tests' "$out" ||
-  echo '0 tests passed'); $((SECONDS - start)) s"
+echo "check-arm: -cpu max, the other kernel and scene tests: $(passed "$out"); $((SECONDS - start)) s"
 exit "$failed"
