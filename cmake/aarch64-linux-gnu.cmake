@@ -21,5 +21,6 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig)
 
 # Test discovery (gtest_discover_tests) and other try-runs go through the emulator.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64;-L;/usr/aarch64-linux-gnu;-E;
+# The guest's C and C++ runtime from the sysroot, as scripts/check-arm.sh gives it.
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /usr/aarch64-linux-gnu -E
                                   LD_LIBRARY_PATH=/usr/aarch64-linux-gnu/lib)
