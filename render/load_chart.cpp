@@ -53,8 +53,11 @@ void LoadChart::build(vtkRenderer* renderer) {
   markerPlot_->SetWidth(1.5);
   markerPlot_->GetPen()->SetLineType(vtkPen::DASH_LINE);
   markerPlot_->SetLabel("now");
+  // Outside the plot, right of the Mx axis: inside it, the legend hid the newest samples
+  // whenever the run was half done (the "now" line crossed under it mid-run).
   chart_->SetShowLegend(true);
-  chart_->GetLegend()->SetHorizontalAlignment(vtkChartLegend::CENTER);
+  chart_->GetLegend()->SetInline(false);
+  chart_->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
   chart_->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
   chart_->GetAxis(vtkAxis::LEFT)->SetTitle("Fx [N]");
   chart_->GetAxis(vtkAxis::RIGHT)->SetTitle("Mx [N m]");
