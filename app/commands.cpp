@@ -215,17 +215,27 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
   addSceneOptions(inspect, *inspectScene, *inspectOverrides);
   registry.add(inspect, [inspectScene, inspectOverrides] {
     const Scene scene = loadScene(*inspectScene, *inspectOverrides);
+    const double available = availableMemoryBytes();
+    // The model cannot be built here: show the estimate alone, then the refusal.
+    const auto refuseShowing = [&](const RunEstimate& estimate, bool memoryOnly) {
+      try {
+        if (memoryOnly) {
+          refuseWhatCannotFit(scene, estimate, available, false);
+        } else {
+          refuseUnfitRun(scene, estimate, available, false);
+        }
+      } catch (const InputError&) {
+        std::cout << runEstimateJson(estimate, available).dump(2) << "\n";
+        throw;
+      }
+    };
+    // Before the machine probe, as `propice run` does: a probe on a loaded machine is not
+    // cached and may take a second, and a scene that cannot fit is refused at once.
+    refuseShowing(estimateRun(scene, requestedThreads(0)), true);
     const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
     const RunEstimate estimate = estimateRun(scene, requestedThreads(0), &probe);
-    const double available = availableMemoryBytes();
     const nlohmann::json estimateJson = runEstimateJson(estimate, available);
-    try {
-      refuseUnfitRun(scene, estimate, available, false);
-    } catch (const InputError&) {
-      // The model cannot be built here: show the estimate alone, then the refusal.
-      std::cout << estimateJson.dump(2) << "\n";
-      throw;
-    }
+    refuseShowing(estimate, false);
     const auto model = buildModel(scene, estimate.layout);
     // As `propice run` without outputs would step it: the model's layout, the threads the
     // probe finds faster for its size.
