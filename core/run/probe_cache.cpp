@@ -45,6 +45,15 @@ nlohmann::json entryJson(const ProbeFigures& f) {
   return e;
 }
 
+// Whether cache entry `e` holds the figures of `key` (keyJson): every field of the key equal.
+bool hasKey(const nlohmann::json& e, const nlohmann::json& key) {
+  if (!e.is_object()) return false;
+  for (const auto& [name, value] : key.items()) {
+    if (e.value(name, nlohmann::json()) != value) return false;
+  }
+  return true;
+}
+
 double cost(const nlohmann::json& j, const char* name) {
   const double v = j.at(name).get<double>();
   if (!std::isfinite(v) || v < 0) throw std::runtime_error("bad figure");
@@ -117,11 +126,7 @@ std::optional<ProbeFigures> readProbeCache(const std::string& path, const ProbeK
   const nlohmann::json wanted = keyJson(key);
   for (const nlohmann::json& e : cache["entries"]) {
     try {
-      if (e.at("horizon_factor") != wanted["horizon_factor"] ||
-          e.at("crushes") != wanted["crushes"] || e.at("precision") != wanted["precision"] ||
-          e.value("simd", nlohmann::json()) != wanted["simd"]) {
-        continue;
-      }
+      if (!hasKey(e, wanted)) continue;
       ProbeFigures f = figuresOf(e, key);
       f.cpu = cpu;
       f.build = build;
@@ -140,12 +145,7 @@ bool writeProbeCache(const std::string& path, const ProbeFigures& figures) {
   const nlohmann::json key = keyJson(figures.key);
   nlohmann::json kept = nlohmann::json::array();
   for (const nlohmann::json& e : cache["entries"]) {
-    const bool same = e.is_object() &&
-                      e.value("horizon_factor", nlohmann::json()) == key["horizon_factor"] &&
-                      e.value("crushes", nlohmann::json()) == key["crushes"] &&
-                      e.value("precision", nlohmann::json()) == key["precision"] &&
-                      e.value("simd", nlohmann::json()) == key["simd"];
-    if (!same) kept.push_back(e);
+    if (!hasKey(e, key)) kept.push_back(e);
   }
   kept.push_back(entryJson(figures));
   cache["entries"] = kept;
