@@ -154,33 +154,27 @@ TEST(ProbeCache, DamagedCacheIsProbedAgainAndRewritten) {
   EXPECT_GT(f.largeBonds, f.bonds);
   EXPECT_GE(f.otherBusyCores, 0);  // Linux: /proc/stat
   const auto cached = readProbeCache(path, key, cpuModelName(), buildId());
-  if (probeTakenUnderLoad(f)) {
-    // Other tests or builds shared the cores: the figures were used, not kept.
-    EXPECT_FALSE(cached);
-    return;
-  }
   ASSERT_TRUE(cached);
+  EXPECT_EQ(cached->otherBusyCores, f.otherBusyCores);
   EXPECT_EQ(cached->byThreads.front().rowsPerBond_s, f.byThreads.front().rowsPerBond_s);
   // Read back now, unless a re-probe is asked for.
   EXPECT_TRUE(cachedProbe(key, {path, false}).fromCache);
   EXPECT_FALSE(cachedProbe(key, {path, true}).fromCache);
 }
 
-TEST(ProbeCache, ProbeTakenUnderLoadIsNotCached) {
+TEST(ProbeCache, LoadDuringTheProbeIsKeptAndNamed) {
   const std::string path = tempPath("busy.json");
   std::filesystem::remove(path);
   ProbeFigures f = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
   f.otherBusyCores = 1.2;  // the other core of two was someone else's
   EXPECT_TRUE(probeTakenUnderLoad(f));
-  EXPECT_FALSE(cacheUnlessTakenUnderLoad(path, f));
-  EXPECT_FALSE(readProbeCache(path, f.key, f.cpu, f.build));
-  f.otherBusyCores = 0.05;
-  EXPECT_FALSE(probeTakenUnderLoad(f));
-  EXPECT_TRUE(cacheUnlessTakenUnderLoad(path, f));
+  ASSERT_TRUE(writeProbeCache(path, f));
   const auto cached = readProbeCache(path, f.key, f.cpu, f.build);
   ASSERT_TRUE(cached);
-  EXPECT_DOUBLE_EQ(cached->otherBusyCores, 0.05);
-  // Not known (no /proc/stat): cached, as before there was a measure of the load.
+  EXPECT_DOUBLE_EQ(cached->otherBusyCores, 1.2);
+  f.otherBusyCores = 0.05;
+  EXPECT_FALSE(probeTakenUnderLoad(f));
+  // Not known (no /proc/stat).
   f.otherBusyCores = -1;
   EXPECT_FALSE(probeTakenUnderLoad(f));
 }

@@ -65,7 +65,7 @@ struct ProbeFigures {
 };
 
 // Other processes' use of the cores above which a probe's figures describe the load of the
-// moment rather than the machine: they are used for this run, but not cached.
+// moment rather than the machine: the plan's why says so, so that a user knows to re-probe.
 constexpr double kBusyProbeCores = 0.25;
 bool probeTakenUnderLoad(const ProbeFigures& figures);
 

@@ -166,18 +166,15 @@ bool writeProbeCache(const std::string& path, const ProbeFigures& figures) {
   return false;
 }
 
-bool cacheUnlessTakenUnderLoad(const std::string& path, const ProbeFigures& figures) {
-  // A probe that shared the cores with other work would fix this moment's load in the cache
-  // (on a build machine it chose 1 thread for every later run); the next run probes again.
-  return !probeTakenUnderLoad(figures) && writeProbeCache(path, figures);
-}
-
 ProbeFigures cachedProbe(const ProbeKey& key, const ProbeCacheOptions& options) {
   if (!options.path.empty() && !options.reprobe) {
     if (auto cached = readProbeCache(options.path, key, cpuModelName(), buildId())) return *cached;
   }
   ProbeFigures f = probeMachine(key);
-  if (!options.path.empty()) cacheUnlessTakenUnderLoad(options.path, f);
+  // Cached even when other processes shared the cores (probeTakenUnderLoad): a run that
+  // probed again each time would pay the probe every time and could choose its layout
+  // differently from run to run; the plan's why names the load, and --no-probe-cache re-probes.
+  if (!options.path.empty()) writeProbeCache(options.path, f);
   return f;
 }
 

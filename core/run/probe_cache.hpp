@@ -25,12 +25,7 @@ std::optional<ProbeFigures> readProbeCache(const std::string& path, const ProbeK
 // build, dropping the rest), written atomically; false when the file cannot be written.
 bool writeProbeCache(const std::string& path, const ProbeFigures& figures);
 
-// writeProbeCache, unless the figures were taken while other processes kept the cores busy
-// (probeTakenUnderLoad); true when written.
-bool cacheUnlessTakenUnderLoad(const std::string& path, const ProbeFigures& figures);
-
-// The cached figures, else a fresh probe, stored in the cache unless other processes were
-// busy on the cores while it ran (probeTakenUnderLoad).
+// The cached figures, else a fresh probe stored in the cache.
 ProbeFigures cachedProbe(const ProbeKey& key, const ProbeCacheOptions& options);
 
 }  // namespace propice

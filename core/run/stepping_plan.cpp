@@ -99,8 +99,8 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
   } else if (probeTakenUnderLoad(figures)) {
     char busy[160];
     std::snprintf(busy, sizeof busy,
-                  " (machine probe, taken while other processes kept %.1f cores busy: not "
-                  "cached, the next run probes again)",
+                  " (machine probe, taken while other processes kept %.1f cores busy; "
+                  "--no-probe-cache probes again)",
                   figures.otherBusyCores);
     why += busy;
   } else {
