@@ -68,6 +68,7 @@ struct ConvergenceArgs {
   std::string precision;
   int histories = 1;
   bool keepLoads = false;
+  double from_s = 0;
   std::string out = "study";
 };
 
@@ -146,6 +147,9 @@ ChartSpec speedAccuracyChart(const Study& study) {
     chart.yRange = std::array<double, 2>{elo / 3, ehi * 3};
   }
   chart.notes.push_back("reference: " + study.referenceDescription());
+  if (study.metricsFrom() > 0) {
+    chart.notes.push_back("load metrics over t >= " + fmt(study.metricsFrom()) + " s of the run");
+  }
   if (study.histories() > 1) {
     chart.notes.push_back("each point: the mean of " + std::to_string(study.histories()) +
                           " fracture histories; bars: +-2 standard errors (one that runs off the "
@@ -221,10 +225,13 @@ int runConvergence(const ConvergenceArgs& args) {
   for (const std::string& v : args.vary) axes.push_back(parseStudyAxis(v));
   if (!args.precision.empty()) axes.push_back(parseStudyAxis("precision=" + args.precision));
   Study study(args.scene, args.overrides, axes, args.histories);
+  study.measureFrom(args.from_s);
   if (args.keepLoads) study.keepLoadsIn((fs::path(args.out) / "loads").string());
   fs::create_directories(args.out);
-  std::fprintf(stderr, "study convergence: %s, %zu variants x %d histories\n",
-               study.baseScene().name.c_str(), study.variants().size(), study.histories());
+  std::fprintf(
+      stderr, "study convergence: %s, %zu variants x %d histories%s\n",
+      study.baseScene().name.c_str(), study.variants().size(), study.histories(),
+      args.from_s > 0 ? (", load metrics from t = " + fmt(args.from_s) + " s").c_str() : "");
   // The cost estimate of each variant, as `propice run` would show it; the study steps on
   // the calling thread's OpenMP threads (all cores unless --threads), with the stencil where
   // it applies (runToEnd builds with BondLayout::Best).
@@ -563,6 +570,10 @@ void addStudyCommands(CLI::App& cli, CommandRegistry& registry) {
                 "history; reports ensemble means, spreads and standard errors")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  c->add_option(
+      "--from", conv->from_s,
+      "milling load metrics over t >= SECONDS only, e.g. 0.0667: the second of the "
+      "milling scenes' two revolutions, where the cut is steady (default: the whole run)");
   c->add_flag("--keep-loads", conv->keepLoads,
               "write every run's load history to OUT/loads/v<variant>_h<history>.csv");
   c->add_option("--out", conv->out, "output directory")->capture_default_str();

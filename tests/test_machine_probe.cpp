@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "core/run/cost_estimate.hpp"
 #include "core/run/probe_cache.hpp"
@@ -18,6 +19,12 @@ using namespace propice;
 using propice::test::fakeProbeFigures;
 
 namespace {
+ProbeCacheOptions cacheAt(const std::string& path, bool reprobe) {
+  ProbeCacheOptions o;
+  o.path = path;
+  o.reprobe = reprobe;
+  return o;
+}
 
 std::string tempPath(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "propice_probe_test";
@@ -138,7 +145,7 @@ TEST(ProbeCache, DamagedCacheIsProbedAgainAndRewritten) {
   writeText(path, "{ damaged");
   ProbeKey key;
   key.horizonFactor = 3.015;
-  const ProbeFigures f = cachedProbe(key, {path, false});
+  const ProbeFigures f = cachedProbe(key, cacheAt(path, false));
   EXPECT_FALSE(f.fromCache);
   ASSERT_FALSE(f.byThreads.empty());
   EXPECT_EQ(f.byThreads.front().threads, 1);
@@ -158,8 +165,8 @@ TEST(ProbeCache, DamagedCacheIsProbedAgainAndRewritten) {
   EXPECT_EQ(cached->otherBusyCores, f.otherBusyCores);
   EXPECT_EQ(cached->byThreads.front().rowsPerBond_s, f.byThreads.front().rowsPerBond_s);
   // Read back now, unless a re-probe is asked for.
-  EXPECT_TRUE(cachedProbe(key, {path, false}).fromCache);
-  EXPECT_FALSE(cachedProbe(key, {path, true}).fromCache);
+  EXPECT_TRUE(cachedProbe(key, cacheAt(path, false)).fromCache);
+  EXPECT_FALSE(cachedProbe(key, cacheAt(path, true)).fromCache);
 }
 
 TEST(ProbeCache, LoadDuringTheProbeIsKeptAndNamed) {
@@ -177,6 +184,67 @@ TEST(ProbeCache, LoadDuringTheProbeIsKeptAndNamed) {
   // Not known (no /proc/stat).
   f.otherBusyCores = -1;
   EXPECT_FALSE(probeTakenUnderLoad(f));
+}
+
+TEST(ProbeCache, LoadedProbeIsReplacedOnceTheMachineIsQuiet) {
+  const std::string path = tempPath("requiet.json");
+  std::filesystem::remove(path);
+  ProbeFigures loaded = fakeProbeFigures(2e-9, 1e-9, 1e-5, 3e-5);
+  loaded.otherBusyCores = 1.1;
+  loaded.cpu = cpuModelName();  // what cachedProbe looks up
+  loaded.build = buildId();
+  ASSERT_TRUE(writeProbeCache(path, loaded));
+  int probes = 0, loadChecks = 0;
+  double loadNow = 1.0;
+  ProbeCacheOptions options;
+  options.path = path;
+  options.loadNow = [&] {
+    ++loadChecks;
+    return loadNow;
+  };
+  options.probe = [&](const ProbeKey& key) {
+    ++probes;
+    ProbeFigures quiet = fakeProbeFigures(4e-9, 3e-9, 1e-5, 3e-5);
+    quiet.key = key;
+    quiet.cpu = cpuModelName();
+    quiet.build = buildId();
+    quiet.otherBusyCores = 0.02;
+    return quiet;
+  };
+  // Still busy: the loaded figures are kept, not probed again.
+  ProbeFigures got = cachedProbe(loaded.key, options);
+  EXPECT_TRUE(got.fromCache);
+  EXPECT_DOUBLE_EQ(got.otherBusyCores, 1.1);
+  EXPECT_EQ(probes, 0);
+  EXPECT_EQ(loadChecks, 1);
+  // Load not known (no /proc/stat): kept as well.
+  loadNow = -1;
+  EXPECT_TRUE(cachedProbe(loaded.key, options).fromCache);
+  EXPECT_EQ(probes, 0);
+  // Quiet: probed again, and the new figures replace the loaded ones in the file.
+  loadNow = 0.05;
+  got = cachedProbe(loaded.key, options);
+  EXPECT_FALSE(got.fromCache);
+  EXPECT_EQ(probes, 1);
+  EXPECT_DOUBLE_EQ(got.byThreads[0].stencilPerBond_s, 4e-9);
+  const auto stored = readProbeCache(path, loaded.key, got.cpu, got.build);
+  ASSERT_TRUE(stored);
+  EXPECT_DOUBLE_EQ(stored->otherBusyCores, 0.02);
+  // A quiet probe in the cache is used as it is: the load is not asked for.
+  const int checks = loadChecks;
+  EXPECT_TRUE(cachedProbe(loaded.key, options).fromCache);
+  EXPECT_EQ(probes, 1);
+  EXPECT_EQ(loadChecks, checks);
+}
+
+TEST(MachineProbe, LoadNowIsMeasuredWhereProcStatExists) {
+  const double load = otherBusyCoresNow(0.05);
+  if (!std::filesystem::exists("/proc/stat")) {
+    EXPECT_LT(load, 0);
+    return;
+  }
+  EXPECT_GE(load, 0.0);
+  EXPECT_LE(load, std::thread::hardware_concurrency() + 1.0);  // jiffy rounding
 }
 
 TEST(CostEstimate, IsTheProbesCostsTimesTheCounts) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/analysis/load_table.hpp"
 #include "core/analysis/study.hpp"
 #include "core/base/errors.hpp"
 #include "test_support.hpp"
@@ -134,14 +135,23 @@ TEST(Study, HistoriesPoolToMeanSpreadAndStandardErrors) {
 
 // End to end on a small milling scene: each history is a run of its own with the modulus
 // perturbed, so the histories differ, and the study pools them.
-TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
+namespace {
+// The small milling scene as a file in `dir` (created), its propeller file found in the source
+// tree.
+fs::path writeMiniScene(const fs::path& dir) {
   std::string toml = test::miniMillingScene("");
   const std::string rel = "../assets/";
   toml.replace(toml.find(rel), rel.size(), std::string(PROPICE_SOURCE_DIR) + "/assets/");
-  const fs::path dir = fs::temp_directory_path() / "propice_study_histories_test";
   fs::create_directories(dir);
   const fs::path scene = dir / "mini.toml";
   std::ofstream(scene) << "name = \"mini\"\n" << toml;
+  return scene;
+}
+}  // namespace
+
+TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
+  const fs::path dir = fs::temp_directory_path() / "propice_study_histories_test";
+  const fs::path scene = writeMiniScene(dir);
   Study study(scene.string(), {"time.duration=6e-4"}, {}, 3);
   study.keepLoadsIn((dir / "loads").string());
   std::size_t calls = 0;
@@ -168,5 +178,41 @@ TEST(Study, EachHistoryIsAnotherRunOfTheSameVariant) {
   for (int h = 0; h < 3; ++h) {
     EXPECT_TRUE(fs::exists(dir / "loads" / ("v0_h" + std::to_string(h) + ".csv"))) << h;
   }
+  fs::remove_all(dir);
+}
+
+// --from: the metrics of the later part of each run only, and a time the scene's run never
+// reaches refused by name.
+TEST(Study, MetricsFromATimeAreThoseOfTheLaterPart) {
+  const fs::path dir = fs::temp_directory_path() / "propice_study_from_test";
+  const fs::path scene = writeMiniScene(dir);
+  Study whole(scene.string(), {"time.duration=6e-4"}, {}, 1);
+  Study later(scene.string(), {"time.duration=6e-4"}, {}, 1);
+  for (double bad : {-1e-4, 6e-4, 1.0}) {
+    try {
+      later.measureFrom(bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--from"), std::string::npos) << e.what();
+    }
+  }
+  later.measureFrom(3e-4);
+  later.keepLoadsIn((dir / "loads").string());
+  whole.run();
+  later.run();
+  ASSERT_TRUE(later.results()[0].failure.empty()) << later.results()[0].failure;
+  // The later half's mean thrust from the run's own load history (loads.csv format).
+  const LoadTable table = readLoadTable((dir / "loads" / "v0_h0.csv").string());
+  const std::size_t time = table.column("time_s"), fx = table.column("Fx_N");
+  double sum = 0;
+  int n = 0;
+  for (const auto& row : table.rows) {
+    if (row[time] < 3e-4) continue;
+    sum += row[fx];
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(later.results()[0].metrics[2], sum / n, 1e-6 * std::abs(sum / n) + 1e-9);
+  EXPECT_NE(later.results()[0].metrics[2], whole.results()[0].metrics[2]);
   fs::remove_all(dir);
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -204,7 +205,8 @@ FinishedRun runToEnd(const Scene& scene,
   return run;
 }
 
-VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath) {
+VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath,
+                              double metricsFrom_s) {
   VariantResult r;
   // Bar pulse: timed between a quarter of the window and its end, the window closing before
   // the pulse (two widths of it) reaches the bar's +x end.
@@ -249,7 +251,7 @@ VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::str
   r.bondUpdates = static_cast<double>(r.bonds) * static_cast<double>(r.steps);
   switch (kind) {
     case StudyKind::Milling: {
-      const nlohmann::json loads = loadStatistics(state, 0);
+      const nlohmann::json loads = loadStatistics(state, 0, metricsFrom_s);
       r.metrics = {loads["Mx_Nm"]["mean"].get<double>(), loads["Mx_Nm"]["peak"].get<double>(),
                    loads["Fx_N"]["mean"].get<double>(), loads["Fx_N"]["peak"].get<double>()};
       break;
@@ -408,6 +410,21 @@ std::vector<double> Study::analyticalReference() const {
   return out;
 }
 
+void Study::measureFrom(double from_s, const std::string& option) {
+  if (from_s > 0 && !base_.time.duration) {
+    throw InputError(option, "needs a scene with time.duration (this one counts time.steps)");
+  }
+  const double duration = base_.time.duration.value_or(0);
+  if (!(from_s >= 0) || (from_s > 0 && !(from_s < duration))) {
+    char allowed[160];
+    std::snprintf(allowed, sizeof allowed,
+                  "give a time from 0 to below the scene's time.duration (%.6g s); got %.6g",
+                  duration, from_s);
+    throw InputError(option, allowed);
+  }
+  metricsFrom_s_ = from_s;
+}
+
 void Study::run(const Progress& progress) {
   if (histories_ < 1) throw InputError("histories", "give at least 1");
   results_.clear();
@@ -429,7 +446,7 @@ void Study::run(const Progress& progress) {
                    ("v" + std::to_string(i) + "_h" + std::to_string(h) + ".csv"))
                       .string();
         }
-        r = runStudyVariant(scene, kind_, loads);
+        r = runStudyVariant(scene, kind_, loads, metricsFrom_s_);
       } catch (const InputError& e) {
         r.failure = e.what();
       }

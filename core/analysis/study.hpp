@@ -78,8 +78,10 @@ struct VariantResult {
 
 // Runs one scene to its end and measures the kind's metrics; with `loadsPath` it also writes
 // the run's load history there (loads.csv format).
-VariantResult runStudyVariant(const Scene& scene, StudyKind kind,
-                              const std::string& loadsPath = "");
+// Milling metrics are taken over t >= `metricsFrom_s` (e.g. the second revolution, where the
+// cut is steady).
+VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath = "",
+                              double metricsFrom_s = 0);
 
 // Fracture is a threshold process: a change of round-off size (summation order, precision, a
 // modulus 1e-6 higher) gives another, equally valid fracture history with other loads once
@@ -121,6 +123,10 @@ class Study {
   int histories() const { return histories_; }
   // Keep every run's load history as DIR/v<variant>_h<history>.csv (empty: keep none).
   void keepLoadsIn(std::string dir) { loadsDir_ = std::move(dir); }
+  // Milling load metrics over t >= `from_s` only (0: the whole run). Throws InputError naming
+  // `option` unless 0 <= from_s < the base scene's time.duration.
+  void measureFrom(double from_s, const std::string& option = "--from");
+  double metricsFrom() const { return metricsFrom_s_; }
   const std::vector<std::string>& metricNames() const { return metricNames_; }
   // Reference values known in closed form (bar pulse: sqrt(E / rho)); NaN where none.
   std::vector<double> analyticalReference() const;
@@ -147,6 +153,7 @@ class Study {
   std::vector<StudyVariant> variants_;
   int histories_ = 1;
   std::string loadsDir_;
+  double metricsFrom_s_ = 0;
   Scene base_;
   StudyKind kind_ = StudyKind::Generic;
   std::vector<std::string> metricNames_;

@@ -19,6 +19,7 @@
 #include <functional>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
@@ -224,6 +225,17 @@ const ThreadCosts& costsAt(const ProbeFigures& figures, int threads) {
 
 bool probeTakenUnderLoad(const ProbeFigures& figures) {
   return figures.otherBusyCores > kBusyProbeCores;
+}
+
+double otherBusyCoresNow(double window_s) {
+  const auto start = Clock::now();
+  const double busyBefore = machineBusy_s(), ownBefore = ownCpu_s();
+  if (busyBefore < 0) return -1;
+  std::this_thread::sleep_for(std::chrono::duration<double>(window_s));
+  const double busyAfter = machineBusy_s();
+  const double elapsed = secondsSince(start);
+  if (busyAfter < 0 || elapsed <= 0) return -1;
+  return std::max(0.0, ((busyAfter - busyBefore) - (ownCpu_s() - ownBefore)) / elapsed);
 }
 
 ProbeFigures probeMachine(const ProbeKey& key) {

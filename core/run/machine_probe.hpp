@@ -68,6 +68,9 @@ struct ProbeFigures {
 // moment rather than the machine: the plan's why says so, so that a user knows to re-probe.
 constexpr double kBusyProbeCores = 0.25;
 bool probeTakenUnderLoad(const ProbeFigures& figures);
+// The cores other processes keep busy over the next `window_s` (this process idle meanwhile);
+// < 0 where there is no /proc/stat.
+double otherBusyCoresNow(double window_s = 0.1);
 
 // The costs at `threads`: the probed entry with the most threads not above it (a count above
 // the cores probed gains nothing more).

@@ -168,12 +168,16 @@ bool writeProbeCache(const std::string& path, const ProbeFigures& figures) {
 
 ProbeFigures cachedProbe(const ProbeKey& key, const ProbeCacheOptions& options) {
   if (!options.path.empty() && !options.reprobe) {
-    if (auto cached = readProbeCache(options.path, key, cpuModelName(), buildId())) return *cached;
+    if (auto cached = readProbeCache(options.path, key, cpuModelName(), buildId())) {
+      if (!probeTakenUnderLoad(*cached)) return *cached;
+      const double load = options.loadNow ? options.loadNow() : otherBusyCoresNow();
+      if (load < 0 || load > kBusyProbeCores) return *cached;  // still busy: keep it
+    }
   }
-  ProbeFigures f = probeMachine(key);
+  ProbeFigures f = options.probe ? options.probe(key) : probeMachine(key);
   // Cached even when other processes shared the cores (probeTakenUnderLoad): a run that
   // probed again each time would pay the probe every time and could choose its layout
-  // differently from run to run; the plan's why names the load, and --no-probe-cache re-probes.
+  // differently from run to run. The first run that finds the machine quiet replaces it.
   if (!options.path.empty()) writeProbeCache(options.path, f);
   return f;
 }

@@ -16,8 +16,12 @@
 
 namespace propice {
 
-nlohmann::json loadStatistics(const State& state, std::size_t body) {
-  const auto& history = state.loads.history();
+nlohmann::json loadStatistics(const State& state, std::size_t body, double from_s) {
+  std::vector<LoadSample> window;
+  for (const LoadSample& s : state.loads.history()) {
+    if (s.time_s >= from_s) window.push_back(s);
+  }
+  const std::vector<LoadSample>& history = window;
   const char* names[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm"};
   nlohmann::json out = nlohmann::json::object();
   for (int c = 0; c < 6; ++c) {

@@ -19,9 +19,10 @@ struct RunTiming {
   nlohmann::json stepping;
 };
 
-// Statistics of one body's total load over the history: mean and peak of each component,
-// where peak is the value of largest magnitude (sign kept).
-nlohmann::json loadStatistics(const State& state, std::size_t body);
+// Statistics of one body's total load over the history from `from_s` on (all of it by
+// default): mean and peak of each component, where peak is the value of largest magnitude
+// (sign kept).
+nlohmann::json loadStatistics(const State& state, std::size_t body, double from_s = 0);
 
 // `stepping`: steppingJson of the run's plan (its layout, threads, estimate and the probe's
 // figures), or null.

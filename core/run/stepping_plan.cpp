@@ -94,15 +94,15 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
         why += " (with the frames: " + ms(o.expectedWallTime / size.steps) + ")";
     }
   }
-  if (figures.fromCache) {
-    why += " (machine probe, cached)";
-  } else if (probeTakenUnderLoad(figures)) {
-    char busy[160];
+  if (probeTakenUnderLoad(figures)) {
+    char busy[200];
     std::snprintf(busy, sizeof busy,
-                  " (machine probe, taken while other processes kept %.1f cores busy; "
-                  "--no-probe-cache probes again)",
-                  figures.otherBusyCores);
+                  " (machine probe%s, taken while other processes kept %.1f cores busy; probed "
+                  "again when the machine is quiet, or now with --no-probe-cache)",
+                  figures.fromCache ? ", cached" : "", figures.otherBusyCores);
     why += busy;
+  } else if (figures.fromCache) {
+    why += " (machine probe, cached)";
   } else {
     why += " (machine probe)";
   }
