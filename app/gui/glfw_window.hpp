@@ -35,7 +35,9 @@ struct GlRect {
 
 class GlfwWindow final : public RenderContext {
  public:
-  // Throws std::runtime_error (naming GLFW's reason) when no window can be opened.
+  // Throws std::runtime_error (naming GLFW's reason) when no window can be opened. A size
+  // larger than the primary monitor's work area is shrunk to it (fittedToScreen()): a window
+  // wider than the screen hides the right-hand panels, the colour bar and the chart's legend.
   GlfwWindow(int width, int height, const std::string& title);
   ~GlfwWindow() override;
   GlfwWindow(const GlfwWindow&) = delete;
@@ -54,6 +56,13 @@ class GlfwWindow final : public RenderContext {
   const GlRect& sceneViewport() const { return scene_; }
   int framebufferWidth() const;
   int framebufferHeight() const;
+
+  // Whether the requested size was shrunk to the screen, and the size asked for.
+  bool fittedToScreen() const {
+    return requestedWidth_ != windowWidth_ || requestedHeight_ != windowHeight_;
+  }
+  int requestedWidth() const { return requestedWidth_; }
+  int requestedHeight() const { return requestedHeight_; }
 
   bool shouldClose() const;
   void requestClose();
@@ -89,6 +98,8 @@ class GlfwWindow final : public RenderContext {
   int heldButton_ = -1;  // button of the drag in progress, -1: none
   double cursorX_ = 0, cursorY_ = 0;
   bool cursorKnown_ = false;
+  int requestedWidth_ = 0, requestedHeight_ = 0;
+  int windowWidth_ = 0, windowHeight_ = 0;
 };
 
 }  // namespace propice::gui

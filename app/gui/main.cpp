@@ -39,6 +39,12 @@ int main(int argc, char** argv) {
 
   try {
     propice::gui::GlfwWindow window(width, height, "propice-gui");
+    if (window.fittedToScreen() && (cli.count("--width") > 0 || cli.count("--height") > 0)) {
+      std::fprintf(stderr,
+                   "propice-gui: the screen's work area is smaller than %dx%d; the window "
+                   "opens at the screen's size\n",
+                   window.requestedWidth(), window.requestedHeight());
+    }
     propice::gui::Viewer viewer(window, options);
     return viewer.run();
   } catch (const std::exception& e) {
