@@ -72,6 +72,12 @@ struct ConvergenceArgs {
   std::string out = "study";
 };
 
+// The chart note of `--from`: empty when the metrics are the whole run's.
+std::string metricsWindowNote(const Study& study) {
+  if (!(study.metricsFrom() > 0)) return "";
+  return "load metrics over t >= " + fmt(study.metricsFrom()) + " s of each run";
+}
+
 ChartSpec speedAccuracyChart(const Study& study) {
   ChartSpec chart;
   chart.title = "Speed vs accuracy: " + study.baseScene().name;
@@ -147,9 +153,7 @@ ChartSpec speedAccuracyChart(const Study& study) {
     chart.yRange = std::array<double, 2>{elo / 3, ehi * 3};
   }
   chart.notes.push_back("reference: " + study.referenceDescription());
-  if (study.metricsFrom() > 0) {
-    chart.notes.push_back("load metrics over t >= " + fmt(study.metricsFrom()) + " s of the run");
-  }
+  if (!metricsWindowNote(study).empty()) chart.notes.push_back(metricsWindowNote(study));
   if (study.histories() > 1) {
     chart.notes.push_back("each point: the mean of " + std::to_string(study.histories()) +
                           " fracture histories; bars: +-2 standard errors (one that runs off the "
@@ -182,6 +186,7 @@ ChartSpec metricByVariantChart(const Study& study, std::size_t metric) {
   means.markerSize = 12;
   double lo = 1e300, hi = -1e300;
   std::vector<ChartSeries> bars;
+  if (!metricsWindowNote(study).empty()) chart.notes.push_back(metricsWindowNote(study));
   int index = 0;
   for (const VariantResult& r : study.results()) {
     ++index;
