@@ -153,7 +153,7 @@ ChartSpec speedAccuracyChart(const Study& study) {
     chart.yRange = std::array<double, 2>{elo / 3, ehi * 3};
   }
   chart.notes.push_back("reference: " + study.referenceDescription());
-  if (!metricsWindowNote(study).empty()) chart.notes.push_back(metricsWindowNote(study));
+  if (const std::string note = metricsWindowNote(study); !note.empty()) chart.notes.push_back(note);
   if (study.histories() > 1) {
     chart.notes.push_back("each point: the mean of " + std::to_string(study.histories()) +
                           " fracture histories; bars: +-2 standard errors (one that runs off the "
@@ -186,7 +186,7 @@ ChartSpec metricByVariantChart(const Study& study, std::size_t metric) {
   means.markerSize = 12;
   double lo = 1e300, hi = -1e300;
   std::vector<ChartSeries> bars;
-  if (!metricsWindowNote(study).empty()) chart.notes.push_back(metricsWindowNote(study));
+  if (const std::string note = metricsWindowNote(study); !note.empty()) chart.notes.push_back(note);
   int index = 0;
   for (const VariantResult& r : study.results()) {
     ++index;

@@ -126,6 +126,23 @@ double ownCpu_s() {
   return seconds(u.ru_utime) + seconds(u.ru_stime);
 }
 
+// Other processes' use of the cores from its construction on: the busy time of all cores
+// minus this process's CPU time, over the wall time between.
+class OtherLoadMeter {
+ public:
+  OtherLoadMeter() : start_(Clock::now()), busy_(machineBusy_s()), own_(ownCpu_s()) {}
+  // The mean busy cores of other processes so far; < 0 where /proc/stat cannot be read.
+  double otherBusyCores() const {
+    const double busy = machineBusy_s(), elapsed = secondsSince(start_);
+    if (busy_ < 0 || busy < 0 || !(elapsed > 0)) return -1;
+    return std::max(0.0, ((busy - busy_) - (ownCpu_s() - own_)) / elapsed);
+  }
+
+ private:
+  Clock::time_point start_;
+  double busy_, own_;
+};
+
 struct Timed {
   double particles = 0, bonds = 0;
   double stencil_s = 0, rows_s = 0;  // one kernel call
@@ -228,19 +245,14 @@ bool probeTakenUnderLoad(const ProbeFigures& figures) {
 }
 
 double otherBusyCoresNow(double window_s) {
-  const auto start = Clock::now();
-  const double busyBefore = machineBusy_s(), ownBefore = ownCpu_s();
-  if (busyBefore < 0) return -1;
+  const OtherLoadMeter meter;
   std::this_thread::sleep_for(std::chrono::duration<double>(window_s));
-  const double busyAfter = machineBusy_s();
-  const double elapsed = secondsSince(start);
-  if (busyAfter < 0 || elapsed <= 0) return -1;
-  return std::max(0.0, ((busyAfter - busyBefore) - (ownCpu_s() - ownBefore)) / elapsed);
+  return meter.otherBusyCores();
 }
 
 ProbeFigures probeMachine(const ProbeKey& key) {
   const auto start = Clock::now();
-  const double busyBefore = machineBusy_s(), ownBefore = ownCpu_s();
+  const OtherLoadMeter load;
   ProbeFigures f;
   f.key = key;
   f.cpu = cpuModelName();
@@ -258,12 +270,9 @@ ProbeFigures probeMachine(const ProbeKey& key) {
   if (cores > 1) f.byThreads.push_back(probeAt(cores, *large, *small, *huge, *plate));
   omp_set_num_threads(before);
   f.probe_s = secondsSince(start);
-  const double busyAfter = machineBusy_s();
-  if (busyBefore >= 0 && busyAfter >= 0 && f.probe_s > 0) {
-    // Jiffies are 10 ms: over a probe of ~0.7 s the figure is good to a few hundredths.
-    const double others = (busyAfter - busyBefore) - (ownCpu_s() - ownBefore);
-    f.otherBusyCores = std::max(0.0, others / f.probe_s);
-  }
+  // Jiffies are 10 ms: over a probe of ~0.7 s the figure is good to a few hundredths.
+  const double others = load.otherBusyCores();
+  if (others >= 0) f.otherBusyCores = others;
   return f;
 }
 
