@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "core/base/thread_team.hpp"
 #include "core/ice/boundary.hpp"
 #include "core/physics/fragments.hpp"
 #include "core/physics/pmb_forces.hpp"
@@ -11,11 +12,12 @@ namespace propice {
 
 namespace {
 
-// The step's per-particle loops (kick, drift, layers) cost a few ns a particle: below this
-// many particles a fork and join of the OpenMP team (microseconds, more when a thread has to
-// be woken) costs more than the loop saves, and they run on the calling thread (the default
-// scene has 5.8 k particles; docs/performance.md, "Every CPU").
-constexpr std::size_t kParallelParticleLoopMin = 32768;
+// The step's per-particle loops (kick, drift, layers) cost a few ns a particle. With the
+// stepping team the process's only one, its threads spin at the barriers
+// (core/base/thread_team.hpp) and a fork and join costs about a microsecond: from a few
+// thousand particles the loops run on the team (on the default scene's 5.8 k particles, 5 %
+// of its wall time against running them on one thread; docs/performance.md).
+constexpr std::size_t kParallelParticleLoopMin = 2048;
 
 // The absorbing layers (ice.auto_absorbing_horizons, boundary.absorbing_faces): each layer
 // particle's velocity relative to the rigid motion decays by exp(-rate dt/2) per half step,
@@ -128,6 +130,8 @@ State makeInitialState(const Model& model) {
   evaluateForces(model, s);
   s.initialMomentum = iceMomentum(model, s);
   s.initialStoredEnergy = energy(model, s).total();
+  // The state is built where the model was, usually not on the thread that will step it.
+  releaseThisThreadsTeam();
   return s;
 }
 

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/base/thread_team.hpp"
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
 #include "core/physics/integrator.hpp"
@@ -269,6 +270,7 @@ ProbeFigures probeMachine(const ProbeKey& key) {
   f.byThreads.push_back(probeAt(1, *large, *small, *huge, *plate));
   if (cores > 1) f.byThreads.push_back(probeAt(cores, *large, *small, *huge, *plate));
   omp_set_num_threads(before);
+  releaseThisThreadsTeam();  // the probe runs before the stepping thread starts
   f.probe_s = secondsSince(start);
   // Jiffies are 10 ms: over a probe of ~0.7 s the figure is good to a few hundredths.
   const double others = load.otherBusyCores();
