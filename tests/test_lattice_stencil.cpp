@@ -3,6 +3,7 @@
 // sets that are not a full lattice, and give the forces, breaks and s0 of the reference kernel and
 // of the partner-list rows to round-off.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <set>
@@ -163,4 +164,37 @@ TEST(LatticeStencil, FloatKernelIsCloseToDoubleRows) {
   EXPECT_LT(worst, 1e-3 * scale);
   EXPECT_EQ(stencil.broken, rows.broken);
   std::printf("float stencil vs double rows: max |dF| / max |F| = %.2e\n", worst / scale);
+}
+
+// The bond loop's chunks are taken by whichever thread comes free; each sums into its own
+// accumulators, merged in chunk order. On a block long enough for eight chunks at 2, 3 and 4
+// threads, the forces, the broken bonds and s0 are therefore the same to the bit however the
+// chunks fell to the threads.
+TEST(LatticeStencil, ChunkedLoopGivesTheSameForcesOnAnyNumberOfThreads) {
+  const auto model = test::modelFromToml(kBlock, {"ice.size=[0.06, 0.05, 0.0015]"});
+  ASSERT_TRUE(usesLatticeStencil(*model));
+  const int before = omp_get_max_threads();
+  std::vector<State> results;
+  for (int threads : {2, 3, 4}) {
+    omp_set_num_threads(threads);
+    State s = makeInitialState(*model);
+    for (int round = 0; round < 2; ++round) {
+      deform(*model, s, round == 0 ? 2e-3 : 5e-4, 7 + static_cast<unsigned>(round));
+      computeForcesFast(*model, s, Precision::Double, model->simd, BondLayout::Best);
+    }
+    results.push_back(std::move(s));
+  }
+  omp_set_num_threads(before);
+  EXPECT_GT(results[0].brokenBonds, 0u);
+  for (std::size_t k = 1; k < results.size(); ++k) {
+    SCOPED_TRACE(k + 2);
+    EXPECT_EQ(results[k].brokenBonds, results[0].brokenBonds);
+    EXPECT_TRUE(results[k].broken == results[0].broken);
+    EXPECT_TRUE(results[k].stretchLimit == results[0].stretchLimit);
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < model->particleCount(); ++i) {
+      if (results[k].force[i] != results[0].force[i]) ++differing;
+    }
+    EXPECT_EQ(differing, 0u);
+  }
 }

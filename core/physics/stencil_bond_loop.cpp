@@ -1,6 +1,7 @@
 #include "core/physics/stencil_bond_loop.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <type_traits>
 
@@ -45,42 +46,64 @@ std::unique_ptr<StencilBondLoop<T>> StencilBondLoop<T>::create(
   const std::vector<StencilRun>& runs = s.stencil_.runs;
   const std::vector<StencilTask>& tasks = s.stencil_.tasks;
   const std::size_t n = model.particleCount();
-  // Runs split so that each thread gets about the same number of bonds.
+  // Runs split into chunks of about the same number of bonds, a few per thread: the threads
+  // take chunks as they come free, so a core that runs slower (a shared host's, a small core of
+  // a hybrid CPU) takes fewer. Each chunk sums into its own accumulators, merged in chunk order,
+  // so the forces do not depend on which thread ran which chunk.
   const auto bondsBefore = [&](std::size_t r) -> std::size_t {
     return r < runs.size() ? tasks[runs[r].firstTask].firstBond : s.stencil_.bonds;
   };
-  s.runBegin_.assign(static_cast<std::size_t>(threads) + 1, 0);
-  s.runBegin_.back() = static_cast<std::uint32_t>(runs.size());
-  for (int t = 1; t < threads; ++t) {
-    const double target = static_cast<double>(s.stencil_.bonds) * t / threads;
-    std::size_t r = s.runBegin_[static_cast<std::size_t>(t) - 1];
+  // A chunk's halo is as long as the farthest partner offset: chunks much shorter than that
+  // cost more in zeroing and merging halos than they even out.
+  std::size_t reach = 1;
+  for (const StencilTask& task : tasks) {
+    reach = std::max(reach, static_cast<std::size_t>(task.delta));
+  }
+  const std::size_t chunks =
+      threads <= 1
+          ? 1
+          : std::clamp<std::size_t>(n / (kChunkHalos * reach), static_cast<std::size_t>(threads),
+                                    static_cast<std::size_t>(threads) * kChunksPerThread);
+  s.chunks_.resize(chunks);
+  std::vector<std::uint32_t> runBegin(chunks + 1, 0);
+  runBegin.back() = static_cast<std::uint32_t>(runs.size());
+  for (std::size_t c = 1; c < chunks; ++c) {
+    const double target = static_cast<double>(s.stencil_.bonds) * static_cast<double>(c) /
+                          static_cast<double>(chunks);
+    std::size_t r = runBegin[c - 1];
     while (r < runs.size() &&
            (runs[r].taskCount == 0 || static_cast<double>(bondsBefore(r)) < target)) {
       ++r;
     }
-    s.runBegin_[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(r);
+    runBegin[c] = static_cast<std::uint32_t>(r);
   }
-  s.indexBegin_.resize(s.runBegin_.size());
-  for (std::size_t t = 0; t < s.runBegin_.size(); ++t) {
-    s.indexBegin_[t] =
-        s.runBegin_[t] < runs.size() ? runs[s.runBegin_[t]].start : static_cast<std::uint32_t>(n);
-  }
-  s.accumulators_.resize(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) {
-    std::uint32_t end = s.indexBegin_[static_cast<std::size_t>(t) + 1];
-    for (std::uint32_t r = s.runBegin_[t]; r < s.runBegin_[t + 1]; ++r) {
+  const auto indexOf = [&](std::uint32_t r) {
+    return r < runs.size() ? runs[r].start : static_cast<std::uint32_t>(n);
+  };
+  for (std::size_t c = 0; c < chunks; ++c) {
+    Chunk& chunk = s.chunks_[c];
+    chunk.runBegin = runBegin[c];
+    chunk.runEnd = runBegin[c + 1];
+    chunk.indexEnd = indexOf(chunk.runEnd);
+    std::uint32_t end = chunk.indexEnd;
+    for (std::uint32_t r = chunk.runBegin; r < chunk.runEnd; ++r) {
       for (std::uint32_t k = runs[r].firstTask; k < runs[r].firstTask + runs[r].taskCount; ++k) {
         const StencilTask& task = tasks[k];
         end = std::max(end, runs[r].start + task.end + static_cast<std::uint32_t>(task.delta));
       }
     }
-    Accumulators& acc = s.accumulators_[static_cast<std::size_t>(t)];
-    acc.base = s.indexBegin_[static_cast<std::size_t>(t)];
+    Accumulators& acc = chunk.acc;
+    acc.base = indexOf(chunk.runBegin);
     const std::size_t size = end - acc.base;
     acc.fx.assign(size, 0);
     acc.fy.assign(size, 0);
     acc.fz.assign(size, 0);
     acc.sMin.assign(size, 0);
+  }
+  // Threads pack and merge the particles of consecutive chunks, a fixed share each.
+  s.chunkBegin_.resize(static_cast<std::size_t>(threads) + 1);
+  for (std::size_t t = 0; t <= static_cast<std::size_t>(threads); ++t) {
+    s.chunkBegin_[t] = static_cast<std::uint32_t>(t * chunks / static_cast<std::size_t>(threads));
   }
   s.x_.assign(n, 0);
   s.y_.assign(n, 0);
@@ -122,6 +145,7 @@ std::unique_ptr<StencilBondLoop<T>> StencilBondLoop<T>::create(
 template <class T>
 void StencilBondLoop<T>::beforeEvaluation(const Model& model, const State& state,
                                           bool activeRegion) {
+  nextChunk_.store(0, std::memory_order_relaxed);
   if (activeRegion && rowActive_.size() != x_.size()) rowActive_.assign(x_.size(), 0);
   if (!sets_.empty() && !setsRead_) {
     for (std::size_t slot = 0; slot < sets_.size(); ++slot) {
@@ -162,13 +186,19 @@ std::pair<std::uint32_t, std::uint32_t> StencilBondLoop<T>::particlesOf(std::uin
 }
 
 template <class T>
+std::uint32_t StencilBondLoop<T>::indexBeginOf(std::size_t chunk) const {
+  return chunk < chunks_.size() ? chunks_[chunk].acc.base : static_cast<std::uint32_t>(x_.size());
+}
+
+template <class T>
 void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
                                    const std::uint8_t* rowActive, SimdTarget simd,
                                    std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
                                    double& elastic, double& repulsion, double& plasticWork) {
   const auto t = static_cast<std::size_t>(thread);
   const std::uint32_t* order = stencil_.order.data();
-  const std::uint32_t begin = indexBegin_[t], end = indexBegin_[t + 1];
+  const std::uint32_t firstChunk = chunkBegin_[t], lastChunk = chunkBegin_[t + 1];
+  const std::uint32_t begin = indexBeginOf(firstChunk), end = indexBeginOf(lastChunk);
   const T infinity = std::numeric_limits<T>::infinity();
   for (std::uint32_t p = begin; p < end; ++p) {
     const std::uint32_t i = order[p];
@@ -179,11 +209,6 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
     s0_[p] = static_cast<T>(state.stretchLimit[i]);
     if (rowActive) rowActive_[p] = rowActive[i];
   }
-  Accumulators& acc = accumulators_[t];
-  acc.fx.fill(T(0));
-  acc.fy.fill(T(0));
-  acc.fz.fill(T(0));
-  acc.sMin.fill(infinity);
 #pragma omp barrier
   const PmbMaterial& mat = model.material;
   StencilInput<T> in{};
@@ -200,60 +225,82 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   in.yieldStretch = static_cast<T>(mat.yieldStretch);
   const bool crushes = !sets_.empty();
   constexpr unsigned W = kStencilLanes<T>;
-  StencilOutput<T> out{};
-  out.fx = acc.fx.data();
-  out.fy = acc.fy.data();
-  out.fz = acc.fz.data();
-  out.sMin = acc.sMin.data();
-  out.base = acc.base;
-  out.breaks = breaks_[t].data();
-  out.yields = crushes ? yields_[t].data() : nullptr;
   const auto pass = passOf<T>(simd);
-  for (std::uint32_t r = runBegin_[t]; r < runBegin_[t + 1]; ++r) {
-    out.broken = flags_.data() + flagBase_[r];
-    out.breakCount = 0;
-    out.yieldCount = 0;
-    in.plasticSet = crushes ? sets_.data() + std::size_t{flagBase_[r]} * W : nullptr;
-    pass(in, stencil_.runs[r], out);
-    // Distinct bonds in every thread: the record is written without a lock.
-    for (std::uint32_t e = 0; e < out.yieldCount; ++e) {
-      const StencilBreak& y = out.yields[e];
-      for (unsigned lane = 0; lane < W; ++lane) {
-        if (!(y.lanes >> lane & 1u)) continue;
-        const std::size_t slot = (std::size_t{flagBase_[r]} + y.word) * W + lane;
-        state.plasticSet[slotBond_[slot]] = static_cast<double>(sets_[slot]);
+  for (std::size_t c = nextChunk_.fetch_add(1, std::memory_order_relaxed); c < chunks_.size();
+       c = nextChunk_.fetch_add(1, std::memory_order_relaxed)) {
+    Chunk& chunk = chunks_[c];
+    Accumulators& acc = chunk.acc;
+    acc.fx.fill(T(0));
+    acc.fy.fill(T(0));
+    acc.fz.fill(T(0));
+    acc.sMin.fill(infinity);
+    chunk.broken.clear();
+    StencilOutput<T> out{};
+    out.fx = acc.fx.data();
+    out.fy = acc.fy.data();
+    out.fz = acc.fz.data();
+    out.sMin = acc.sMin.data();
+    out.base = acc.base;
+    out.breaks = breaks_[t].data();
+    out.yields = crushes ? yields_[t].data() : nullptr;
+    for (std::uint32_t r = chunk.runBegin; r < chunk.runEnd; ++r) {
+      out.broken = flags_.data() + flagBase_[r];
+      out.breakCount = 0;
+      out.yieldCount = 0;
+      in.plasticSet = crushes ? sets_.data() + std::size_t{flagBase_[r]} * W : nullptr;
+      pass(in, stencil_.runs[r], out);
+      // Distinct bonds in every chunk: the record is written without a lock.
+      for (std::uint32_t e = 0; e < out.yieldCount; ++e) {
+        const StencilBreak& y = out.yields[e];
+        for (unsigned lane = 0; lane < W; ++lane) {
+          if (!(y.lanes >> lane & 1u)) continue;
+          const std::size_t slot = (std::size_t{flagBase_[r]} + y.word) * W + lane;
+          state.plasticSet[slotBond_[slot]] = static_cast<double>(sets_[slot]);
+        }
+      }
+      for (std::uint32_t e = 0; e < out.breakCount; ++e) {
+        const StencilBreak& b = out.breaks[e];
+        for (unsigned lane = 0; lane < kStencilLanes<T>; ++lane) {
+          if (b.lanes >> lane & 1u) chunk.broken.push_back(particlesOf(r, b.word, lane));
+        }
       }
     }
-    for (std::uint32_t e = 0; e < out.breakCount; ++e) {
-      const StencilBreak& b = out.breaks[e];
-      for (unsigned lane = 0; lane < kStencilLanes<T>; ++lane) {
-        if (b.lanes >> lane & 1u) broken.push_back(particlesOf(r, b.word, lane));
-      }
+    chunk.elastic = static_cast<double>(out.elastic);
+    chunk.repulsion = static_cast<double>(out.repulsion);
+    chunk.plasticWork = static_cast<double>(out.plasticWork);
+  }
+#pragma omp barrier
+  // The sums and the broken bonds in chunk order, on one thread.
+  if (t == 0) {
+    for (const Chunk& chunk : chunks_) {
+      elastic += chunk.elastic;
+      repulsion += chunk.repulsion;
+      plasticWork += chunk.plasticWork;
+      broken.insert(broken.end(), chunk.broken.begin(), chunk.broken.end());
     }
   }
-  elastic += static_cast<double>(out.elastic);
-  repulsion += static_cast<double>(out.repulsion);
-  plasticWork += static_cast<double>(out.plasticWork);
-#pragma omp barrier
-  // This thread's particles: its own sums, then the lower threads' halos in thread order.
+  // This thread's particles: their own chunk's sums, then the lower chunks' halos in order.
   const bool trackFloor = mat.alpha > 0;
-  for (std::uint32_t p = begin; p < end; ++p) {
-    const std::uint32_t k = p - acc.base;
-    T fx = acc.fx[k], fy = acc.fy[k], fz = acc.fz[k], sMin = acc.sMin[k];
-    for (std::size_t u = 0; u < t; ++u) {
-      const Accumulators& h = accumulators_[u];
-      const std::size_t hk = p - h.base;
-      if (hk >= h.fx.size()) continue;
-      fx += h.fx[hk];
-      fy += h.fy[hk];
-      fz += h.fz[hk];
-      sMin = std::min(sMin, h.sMin[hk]);
-    }
-    const std::uint32_t i = order[p];
-    state.force[i] = Vec3(fx, fy, fz);
-    // Particles with no intact bond keep their last limit.
-    if (trackFloor && sMin < infinity) {
-      state.stretchLimit[i] = mat.criticalStretch - mat.alpha * static_cast<double>(sMin);
+  for (std::uint32_t c = firstChunk; c < lastChunk; ++c) {
+    const Accumulators& own = chunks_[c].acc;
+    for (std::uint32_t p = own.base; p < chunks_[c].indexEnd; ++p) {
+      const std::uint32_t k = p - own.base;
+      T fx = own.fx[k], fy = own.fy[k], fz = own.fz[k], sMin = own.sMin[k];
+      for (std::uint32_t u = 0; u < c; ++u) {
+        const Accumulators& h = chunks_[u].acc;
+        const std::size_t hk = p - h.base;
+        if (hk >= h.fx.size()) continue;
+        fx += h.fx[hk];
+        fy += h.fy[hk];
+        fz += h.fz[hk];
+        sMin = std::min(sMin, h.sMin[hk]);
+      }
+      const std::uint32_t i = order[p];
+      state.force[i] = Vec3(fx, fy, fz);
+      // Particles with no intact bond keep their last limit.
+      if (trackFloor && sMin < infinity) {
+        state.stretchLimit[i] = mat.criticalStretch - mat.alpha * static_cast<double>(sMin);
+      }
     }
   }
 }
