@@ -240,7 +240,8 @@ void registerCommands(CLI::App& cli, CommandRegistry& registry) {
     // As `propice run` without outputs would step it: the model's layout, the threads the
     // probe finds faster for its size.
     const SteppingPlan plan =
-        planStepping(probe, runSizeOf(*model), requestedThreads(0), {}, model->bondLayout);
+        planStepping(probe, timedRunSizeOf(*model, probe, requestedThreads(0)), requestedThreads(0),
+                     {}, model->bondLayout);
     nlohmann::json figures = modelFigures(*model, plan.threads, steppingJson(plan, probe));
     figures.update(estimateJson);
     // The built model's estimate (contact included), not the scene-only one.

@@ -79,7 +79,7 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
   }
   // The thread count, from the probe and the outputs' measured cost: a renderer that needs a
   // core of its own can make one thread faster than two. The layout is the model's.
-  RunSize size = runSizeOf(*model);
+  RunSize size = timedRunSizeOf(*model, options.probe, requestedThreads(options.threads));
   size.steps = std::max(0.0, size.steps - static_cast<double>(initial.step));
   OutputLoad outputs;
   if (!exporters.empty()) {

@@ -10,10 +10,12 @@
 #include <string>
 #include <thread>
 
+#include "core/physics/pmb_forces.hpp"
 #include "core/run/cost_estimate.hpp"
 #include "core/run/probe_cache.hpp"
 #include "core/run/stepping_plan.hpp"
 #include "probe_test_support.hpp"
+#include "test_support.hpp"
 
 using namespace propice;
 using propice::test::fakeProbeFigures;
@@ -346,4 +348,52 @@ TEST(SteppingPlan, TakesTheFasterThreadCount) {
       planStepping(f, millingSize(true), 0, OutputLoad{150, 1.0}, std::nullopt, 2);
   EXPECT_EQ(withFrames.threads, 1);
   EXPECT_DOUBLE_EQ(withFrames.cost.expectedWallTime, 150.0);
+}
+
+TEST(CostEstimate, TimedStepOfTheModelIsTheStepInItsLayout) {
+  const ProbeFigures f = fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5);
+  RunSize size = millingSize(true);
+  const double probedStep = estimateCost(f, size, true, 2, {}, 2).step_s;
+  size.timedStencil = true;
+  size.timedStep_s = {{1, 4e-4}, {2, 3e-4}};
+  const CostEstimate timed = estimateCost(f, size, true, 2, {}, 2);
+  EXPECT_TRUE(timed.stepTimedOnModel);
+  EXPECT_DOUBLE_EQ(timed.step_s, 3e-4);
+  EXPECT_DOUBLE_EQ(timed.stepping_s, 1000 * 3e-4);
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 1, {}, 2).step_s, 4e-4);
+  // The other layout was not timed: the probe's figures compose it.
+  EXPECT_FALSE(estimateCost(f, size, false, 2, {}, 2).stepTimedOnModel);
+  // A thread count not timed neither.
+  size.timedStep_s = {{1, 4e-4}};
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 2, {}, 2).step_s, probedStep);
+  // The plan compares the timed steps and says so.
+  size.timedStep_s = {{1, 2e-4}, {2, 3e-4}};
+  const SteppingPlan plan = planStepping(f, size, 0, {}, BondLayout::Best, 2);
+  EXPECT_EQ(plan.threads, 1);
+  EXPECT_NE(plan.why.find("timed on this scene's initial state"), std::string::npos) << plan.why;
+}
+
+TEST(MachineProbe, TimesTheModelsOwnStepAtEachThreadCount) {
+  const auto model = test::modelFromToml(test::miniMillingScene(""));
+  const bool tasksListed = std::filesystem::exists("/proc/self/task");
+  const auto threadsNow = [&]() -> std::ptrdiff_t {
+    if (!tasksListed) return 0;
+    return std::distance(std::filesystem::directory_iterator("/proc/self/task"),
+                         std::filesystem::directory_iterator());
+  };
+  const std::ptrdiff_t before = threadsNow();
+  const auto times = timeModelSteps(*model, {1, 2});
+  ASSERT_EQ(times.size(), 2u);
+  EXPECT_EQ(times[0].first, 1);
+  EXPECT_EQ(times[1].first, 2);
+  for (const auto& [threads, step_s] : times) {
+    EXPECT_GT(step_s, 0) << threads;
+    EXPECT_LT(step_s, 1.0) << threads;  // a step of a few hundred particles
+  }
+  // The timing's team is given back, as the probe's (core/base/thread_team.hpp).
+  EXPECT_LE(threadsNow(), before);
+  // And the size of a built model carries them, in its layout.
+  const RunSize size = timedRunSizeOf(*model, fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), 0);
+  EXPECT_EQ(size.timedStencil, usesLatticeStencil(*model));
+  EXPECT_EQ(size.timedStep_s.size(), 2u);
 }

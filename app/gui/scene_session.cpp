@@ -40,8 +40,9 @@ Session::Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& pr
     : scene(std::move(s)), model(std::move(m)) {
   // As the batch tool: the thread count asked for (a checkpoint's), else OMP_NUM_THREADS when
   // set, else the thread count the probe finds faster for this model.
-  const SteppingPlan plan =
-      planStepping(probe, runSizeOf(*model), requestedThreads(threadsAsked), {}, model->bondLayout);
+  const int fixedThreads = requestedThreads(threadsAsked);
+  const SteppingPlan plan = planStepping(probe, timedRunSizeOf(*model, probe, fixedThreads),
+                                         fixedThreads, {}, model->bondLayout);
   threads = plan.threads;
   cost = plan.cost;
   why = plan.why;

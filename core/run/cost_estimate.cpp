@@ -57,6 +57,13 @@ CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool
   const double perBond = perBondAt(figures, k, c.stencil, size.bonds);
   c.step_s = k.perStep_s + size.particles * k.perParticle_s + size.bonds * perBond +
              size.contactCandidates * k.perContactCandidate_s;
+  if (c.stencil == size.timedStencil) {
+    for (const auto& [threadsTimed, step_s] : size.timedStep_s) {
+      if (threadsTimed != c.threads || !(step_s > 0)) continue;
+      c.step_s = step_s;
+      c.stepTimedOnModel = true;
+    }
+  }
   c.stepping_s = size.steps * c.step_s;
   c.output_s = outputs.outputs * outputs.perOutput_s;
   const int available = cores > 0 ? cores : std::max(1, omp_get_num_procs());

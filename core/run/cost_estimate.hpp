@@ -3,6 +3,8 @@
 // GUI's cost panel and `propice study` all show this one.
 #pragma once
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "core/model/model.hpp"
 #include "core/run/machine_probe.hpp"
@@ -19,6 +21,11 @@ struct RunSize {
   // of the run's start, middle and end, the ice carried by its feed).
   double contactCandidates = 0;
   bool stencilPossible = false;  // the bonds can be walked as a lattice stencil
+  // A step of the model itself, timed (timeModelSteps, core/run/machine_probe.hpp): pairs of
+  // threads and seconds, in the layout `timedStencil` says. Where a thread count has one, it
+  // is the estimate's step in that layout; elsewhere the probe's figures compose it.
+  std::vector<std::pair<int, double>> timedStep_s;
+  bool timedStencil = false;
 };
 RunSize runSizeOf(const Model& model);
 
@@ -37,20 +44,22 @@ struct CostEstimate {
   double bondUpdates = 0;  // bonds * steps
   bool stencil = false;    // the bonds walked as a lattice stencil, else the partner-list rows
   int threads = 1;
-  double step_s = 0;            // one step
-  double stepping_s = 0;        // every step
-  double output_s = 0;          // the outputs alone
-  double expectedWallTime = 0;  // [s] stepping and outputs together
-  double assumedRate = 0;       // bond updates per second of the stepping, for display
+  double step_s = 0;              // one step
+  bool stepTimedOnModel = false;  // step_s is a step of the model itself, timed
+  double stepping_s = 0;          // every step
+  double output_s = 0;            // the outputs alone
+  double expectedWallTime = 0;    // [s] stepping and outputs together
+  double assumedRate = 0;         // bond updates per second of the stepping, for display
 };
 
 // The wall time of a run of `size` walked as `stencil` says on `threads` stepping threads,
 // with `outputs` made by one more thread, on a machine of `cores` free cores (0: the cores
-// OpenMP sees; a run passes idleCores()). A step costs perStep + particles perParticle + bonds
-// perBond + candidates perContactCandidate at that thread count. The outputs overlap the stepping
-// when a core is left for them (wall = the longer of the two); otherwise the renderer takes its
-// time from a stepping thread that the others then wait for at the next barrier, and the two add
-// up.
+// OpenMP sees; a run passes idleCores()). A step costs the timed step of the model where
+// `size` has one for this layout and thread count, else perStep + particles perParticle +
+// bonds perBond + candidates perContactCandidate at that thread count. The outputs overlap the
+// stepping when a core is left for them (wall = the longer of the two); otherwise the renderer
+// takes its time from a stepping thread that the others then wait for at the next barrier, and the
+// two add up.
 CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
                           int threads, const OutputLoad& outputs = {}, int cores = 0);
 

@@ -251,6 +251,23 @@ double otherBusyCoresNow(double window_s) {
   return meter.otherBusyCores();
 }
 
+std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
+                                                   const std::vector<int>& threadCounts) {
+  std::vector<std::pair<int, double>> times;
+  if (static_cast<double>(model.bonds.size()) > kTimedStepMaxBonds) return times;
+  const int before = omp_get_max_threads();
+  State scratch = makeInitialState(model);
+  for (int threads : threadCounts) {
+    omp_set_num_threads(std::max(1, threads));
+    // The first call of each count also builds the kernel's buffers for it: medianCall_s
+    // leaves its first call out.
+    times.emplace_back(threads, medianCall_s([&] { step(model, scratch); }));
+  }
+  omp_set_num_threads(before);
+  releaseThisThreadsTeam();  // as the probe: the stepping thread's team comes later
+  return times;
+}
+
 ProbeFigures probeMachine(const ProbeKey& key) {
   const auto start = Clock::now();
   const OtherLoadMeter load;

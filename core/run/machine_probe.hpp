@@ -5,12 +5,15 @@
 // by 5-14x, and there the partner-list rows beat the stencil that was always chosen.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/base/simd_target.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice {
+
+struct Model;
 
 // What the per-bond cost depends on besides the machine: the bonds per particle (horizon
 // factor m), whether bonds yield in compression (only the rows have the yield, and it costs
@@ -83,6 +86,17 @@ double perBondAt(const ProbeFigures& figures, const ThreadCosts& costs, bool ste
 // Times the block of `key` on this machine at 1 thread and at the threads OpenMP sees. Leaves
 // the calling thread's OpenMP thread count as it found it.
 ProbeFigures probeMachine(const ProbeKey& key);
+
+// The wall time of one step of `model` itself, stepped from its initial state on a scratch
+// copy, at each of `threadCounts` (pairs of threads and seconds). The probe's blocks have no
+// bodies, supports or layers: on the default milling scene its figures made a step 0.22 ms
+// where the run took 0.32, and a step of the scene's own initial state 0.30 (2026-12-18,
+// docs/performance.md). Empty for a model above kTimedStepMaxBonds bonds, where the bond pass
+// is nearly all of a step and the probe's rates stand for it, and the scratch state would
+// double the run's memory.
+std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
+                                                   const std::vector<int>& threadCounts);
+constexpr double kTimedStepMaxBonds = 2e7;
 
 // The cores not busy with other processes now: the cores OpenMP sees less the 1-minute load
 // average (rounded down), at least 1. A renderer beside the stepping overlaps it only on a

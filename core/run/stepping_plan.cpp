@@ -36,15 +36,27 @@ int requestedThreads(int requested) {
   return 0;
 }
 
+std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads) {
+  std::vector<int> counts;
+  if (fixedThreads > 0) {
+    counts.push_back(fixedThreads);
+  } else {
+    for (const ThreadCosts& c : figures.byThreads) counts.push_back(c.threads);
+  }
+  return counts;
+}
+
+RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads) {
+  RunSize size = runSizeOf(model);
+  size.timedStencil = size.stencilPossible && model.bondLayout == BondLayout::Best;
+  size.timedStep_s = timeModelSteps(model, candidateThreadCounts(figures, fixedThreads));
+  return size;
+}
+
 SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int fixedThreads,
                           const OutputLoad& outputs, std::optional<BondLayout> fixedLayout,
                           int cores) {
-  std::vector<int> threadCounts;
-  if (fixedThreads > 0) {
-    threadCounts.push_back(fixedThreads);
-  } else {
-    for (const ThreadCosts& c : figures.byThreads) threadCounts.push_back(c.threads);
-  }
+  const std::vector<int> threadCounts = candidateThreadCounts(figures, fixedThreads);
   std::vector<BondLayout> layouts;
   if (fixedLayout) {
     layouts.push_back(*fixedLayout);
@@ -84,6 +96,7 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
   why += " on " + threadsText(best.threads);
   if (fixedThreads > 0) {
     why += " (as asked)";
+    if (best.cost.stepTimedOnModel) why += "; a step " + ms(best.cost.step_s);
   } else if (figures.byThreads.size() > 1) {
     why += "; a step " + ms(best.cost.step_s);
     for (const ThreadCosts& c : figures.byThreads) {
@@ -94,6 +107,7 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
         why += " (with the frames: " + ms(o.expectedWallTime / size.steps) + ")";
     }
   }
+  if (best.cost.stepTimedOnModel) why += ", timed on this scene's initial state";
   if (probeTakenUnderLoad(figures)) {
     char busy[200];
     std::snprintf(busy, sizeof busy,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/model/bond_layout.hpp"
 #include "core/run/cost_estimate.hpp"
@@ -34,6 +35,13 @@ int requestedThreads(int requested);
 SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int fixedThreads,
                           const OutputLoad& outputs = {},
                           std::optional<BondLayout> fixedLayout = std::nullopt, int cores = 0);
+
+// The thread counts planStepping chooses among: `fixedThreads` when > 0, else those probed.
+std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads);
+
+// runSizeOf(model) with a step of the model itself timed at each candidate thread count, in
+// its own layout: the estimate of a built model (`propice run`, `inspect`, the GUI).
+RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads);
 
 // "lattice stencil" or "partner-list rows".
 const char* layoutName(bool stencil);
