@@ -26,6 +26,7 @@
 #include "core/physics/pmb_row_pass.hpp"
 #include "core/run/cost_estimate.hpp"
 #include "core/run/probe_cache.hpp"
+#include "core/run/stepping_plan.hpp"
 #include "core/scene/scene.hpp"
 
 namespace propice::app {
@@ -294,9 +295,11 @@ int runBench(const BenchArgs& args) {
     std::printf("partner-list rows on the same state: %.3f ms per call (%.2fx the stencil's)\n",
                 1e3 * rows, rows / fast);
   }
-  // The estimate a run of these steps would show, against what they took: the benchmark of
-  // the cost estimate (docs/performance.md, "The cost estimate").
-  RunSize size = runSizeOf(*model);
+  // The estimate a run of these steps would show (its step timed on the model, as `propice
+  // run` times it), against what they took: the benchmark of the cost estimate
+  // (docs/performance.md, "The cost estimate"). After the peak RSS: the timing's scratch state
+  // is no part of the problem's memory.
+  RunSize size = timedRunSizeOf(*model, probe, threads);
   size.steps = static_cast<double>(steps);
   const CostEstimate estimate = estimateCost(probe, size, stencil, threads);
   std::printf("cost estimate (machine probe%s): %.3f ms per step; measured / estimated %.2f\n",
