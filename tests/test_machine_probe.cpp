@@ -3,6 +3,7 @@
 // choice is known), and the cost estimate against a hand computation. Nothing here is timed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -396,4 +397,23 @@ TEST(MachineProbe, TimesTheModelsOwnStepAtEachThreadCount) {
   const RunSize size = timedRunSizeOf(*model, fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), 0);
   EXPECT_EQ(size.timedStencil, usesLatticeStencil(*model));
   EXPECT_EQ(size.timedStep_s.size(), 2u);
+}
+
+TEST(SteppingPlan, LiveViewLeavesItsCoreToTheRenderer) {
+  const ProbeFigures f = fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5);
+  RunSize size = millingSize(true);
+  // The default scene's steps as timed on 2026-12-18: 0.35 ms on 1 thread, 0.26 on 2.
+  size.timedStencil = true;
+  size.timedStep_s = {{1, 3.5e-4}, {2, 2.6e-4}};
+  OutputLoad live;
+  live.frontEndCores = 0.6;
+  // On 2 cores a team of 2 shares a core with the view: 0.26 / 0.4 = 0.65 ms a step.
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 2, live, 2).step_s, 2.6e-4 / 0.4);
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 1, live, 2).step_s, 3.5e-4);
+  EXPECT_EQ(planStepping(f, size, 0, live, BondLayout::Best, 2).threads, 1);
+  EXPECT_EQ(planStepping(f, size, 0, {}, BondLayout::Best, 2).threads, 2);
+  // On 8 cores the count the view leaves (7) is a candidate beside those probed.
+  const std::vector<int> counts = candidateThreadCounts(f, 0, live, 8);
+  EXPECT_NE(std::find(counts.begin(), counts.end(), 7), counts.end());
+  EXPECT_EQ(candidateThreadCounts(f, 3, live, 8), std::vector<int>{3});  // asked for: kept
 }

@@ -11,6 +11,9 @@ namespace propice::gui {
 namespace {
 
 constexpr double kPublishEvery_s = 1.0 / 30;  // worker -> viewer snapshot cadence (wall)
+// The cores the live view keeps busy: a frame took 20-33 ms at 20-30 frames/s (llvmpipe,
+// 1440 x 860, the default scene; 2026-12-18), 0.6 of a core.
+constexpr double kLiveViewCores = 0.6;
 
 }  // namespace
 
@@ -40,9 +43,15 @@ Session::Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& pr
     : scene(std::move(s)), model(std::move(m)) {
   // As the batch tool: the thread count asked for (a checkpoint's), else OMP_NUM_THREADS when
   // set, else the thread count the probe finds faster for this model.
+  // The live view keeps part of a core busy (llvmpipe and the UI): a team that needs that core
+  // too waits for it at every barrier. Measured 2026-12-18 on the default scene, 2 cores:
+  // 2 threads stepped 1350 steps/s at 21 frames/s, 1 thread 2390 steps/s at 30 frames/s.
+  OutputLoad liveView;
+  liveView.frontEndCores = kLiveViewCores;
   const int fixedThreads = requestedThreads(threadsAsked);
-  const SteppingPlan plan = planStepping(probe, timedRunSizeOf(*model, probe, fixedThreads),
-                                         fixedThreads, {}, model->bondLayout);
+  const SteppingPlan plan =
+      planStepping(probe, timedRunSizeOf(*model, probe, fixedThreads, liveView), fixedThreads,
+                   liveView, model->bondLayout);
   threads = plan.threads;
   cost = plan.cost;
   why = plan.why;

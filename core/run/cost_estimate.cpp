@@ -64,9 +64,14 @@ CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool
       c.stepTimedOnModel = true;
     }
   }
+  const int available = cores > 0 ? cores : std::max(1, omp_get_num_procs());
+  // Measured in the GUI on the default scene (2 cores, the view live, its renderer busy 0.6 of
+  // a core): 2 threads stepped in 0.74 ms against 0.26 alone, 0.26 / (1 - 0.6) = 0.65.
+  if (outputs.frontEndCores > 0 && c.threads + outputs.frontEndCores > available) {
+    c.step_s /= std::max(0.1, 1 - std::min(1.0, outputs.frontEndCores));
+  }
   c.stepping_s = size.steps * c.step_s;
   c.output_s = outputs.outputs * outputs.perOutput_s;
-  const int available = cores > 0 ? cores : std::max(1, omp_get_num_procs());
   c.expectedWallTime =
       c.threads < available ? std::max(c.stepping_s, c.output_s) : c.stepping_s + c.output_s;
   c.assumedRate = c.stepping_s > 0 ? c.bondUpdates / c.stepping_s : 0;

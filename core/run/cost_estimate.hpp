@@ -34,6 +34,10 @@ RunSize runSizeOf(const Model& model);
 struct OutputLoad {
   double outputs = 0;
   double perOutput_s = 0;
+  // Cores a front end keeps busy the whole run, whatever the steps (the GUI's live view: its
+  // renderer and UI). A team that needs those cores too waits at every barrier for the thread
+  // whose core it shares, which then runs at 1 - frontEndCores of its speed.
+  double frontEndCores = 0;
 };
 
 struct CostEstimate {
@@ -59,7 +63,8 @@ struct CostEstimate {
 // bonds perBond + candidates perContactCandidate at that thread count. The outputs overlap the
 // stepping when a core is left for them (wall = the longer of the two); otherwise the renderer
 // takes its time from a stepping thread that the others then wait for at the next barrier, and the
-// two add up.
+// two add up. A front end's cores (OutputLoad::frontEndCores) slow every step of a team that
+// needs them.
 CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
                           int threads, const OutputLoad& outputs = {}, int cores = 0);
 

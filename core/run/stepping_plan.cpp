@@ -3,6 +3,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -36,27 +38,38 @@ int requestedThreads(int requested) {
   return 0;
 }
 
-std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads) {
+std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads,
+                                       const OutputLoad& outputs, int cores) {
   std::vector<int> counts;
   if (fixedThreads > 0) {
     counts.push_back(fixedThreads);
-  } else {
-    for (const ThreadCosts& c : figures.byThreads) counts.push_back(c.threads);
+    return counts;
+  }
+  for (const ThreadCosts& c : figures.byThreads) counts.push_back(c.threads);
+  if (outputs.frontEndCores > 0) {
+    const int available = cores > 0 ? cores : std::max(1, omp_get_num_procs());
+    const int left = available - static_cast<int>(std::ceil(outputs.frontEndCores));
+    if (left > 1 && std::find(counts.begin(), counts.end(), left) == counts.end()) {
+      counts.push_back(left);
+    }
   }
   return counts;
 }
 
-RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads) {
+RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads,
+                       const OutputLoad& outputs, int cores) {
   RunSize size = runSizeOf(model);
   size.timedStencil = size.stencilPossible && model.bondLayout == BondLayout::Best;
-  size.timedStep_s = timeModelSteps(model, candidateThreadCounts(figures, fixedThreads));
+  size.timedStep_s =
+      timeModelSteps(model, candidateThreadCounts(figures, fixedThreads, outputs, cores));
   return size;
 }
 
 SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int fixedThreads,
                           const OutputLoad& outputs, std::optional<BondLayout> fixedLayout,
                           int cores) {
-  const std::vector<int> threadCounts = candidateThreadCounts(figures, fixedThreads);
+  const std::vector<int> threadCounts =
+      candidateThreadCounts(figures, fixedThreads, outputs, cores);
   std::vector<BondLayout> layouts;
   if (fixedLayout) {
     layouts.push_back(*fixedLayout);

@@ -36,12 +36,15 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
                           const OutputLoad& outputs = {},
                           std::optional<BondLayout> fixedLayout = std::nullopt, int cores = 0);
 
-// The thread counts planStepping chooses among: `fixedThreads` when > 0, else those probed.
-std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads);
+// The thread counts planStepping chooses among: `fixedThreads` when > 0, else those probed,
+// and the cores a front end leaves (OutputLoad::frontEndCores) where that is another count.
+std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads,
+                                       const OutputLoad& outputs = {}, int cores = 0);
 
 // runSizeOf(model) with a step of the model itself timed at each candidate thread count, in
 // its own layout: the estimate of a built model (`propice run`, `inspect`, the GUI).
-RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads);
+RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixedThreads,
+                       const OutputLoad& outputs = {}, int cores = 0);
 
 // "lattice stencil" or "partner-list rows".
 const char* layoutName(bool stencil);
