@@ -1,6 +1,11 @@
 // Contact: continuous detection against tunnelling, and exact momentum exchange.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "core/physics/contact.hpp"
 #include "core/physics/integrator.hpp"
 #include "test_support.hpp"
@@ -97,27 +102,75 @@ duration = 4e-4
   EXPECT_LT((sampled - bodyImpulse).norm(), 1e-6 * bodyImpulse.norm() + 1e-12);
 }
 
+namespace {
+// A cylinder (a 64-sided prism, so its faces lie within 0.03 mm of the bounding cylinder)
+// spinning about +x, and a block fed at 5 m/s into its side or its end cap: every hit lies at
+// the edge of the contact's bounding cylinder, radially or axially.
+std::string spinningCylinderScene(bool side, const std::string& culling) {
+  const std::string block = side ? R"(size = [0.02, 0.02, 0.01]
+center = [0.0, 0.0, 0.0265]
+dx = 0.002
+[boundary]
+feed_velocity = [0.0, 0.0, -5.0]
+held_face = "+z"
+)"
+                                 : R"(size = [0.01, 0.02, 0.02]
+center = [0.0265, 0.0, 0.0]
+dx = 0.002
+[boundary]
+feed_velocity = [-5.0, 0.0, 0.0]
+held_face = "+x"
+)";
+  return "[ice]\nyoungs_modulus = 5e9\nfracture_energy = 2.0\n" + block + R"([[body]]
+shape = "cylinder"
+radius = 0.02
+length = 0.04
+resolution = 64
+axis = [1, 0, 0]
+rotation_rate = 50.0
+friction = 0.1
+)" + culling +
+         R"(
+[time]
+duration = 1e-3
+safety_factor = 0.8
+[output]
+load_interval = 2e-5
+)";
+}
+}  // namespace
+
 TEST(Contact, GroupCullingChangesNothing) {
-  // A propeller blade milling a small fed block: per-blade culling on and off.
-  const auto on = test::modelFromToml(test::miniMillingScene("", "group_culling = true"));
-  const auto off = test::modelFromToml(test::miniMillingScene("", "group_culling = false"));
-  ASSERT_EQ(on->bodies[0].groupSpheres.size(), on->bodies[0].mesh.groupNames.size());
-  State a = makeInitialState(*on), b = makeInitialState(*off);
-  while (static_cast<long>(a.step) < on->time.steps) {
-    step(*on, a);
-    step(*off, b);
-  }
-  ASSERT_GT(a.contactEvents, 0u) << "the blade never reached the ice";
-  EXPECT_EQ(a.contactEvents, b.contactEvents);
-  for (std::size_t i = 0; i < a.position.size(); ++i) {
-    ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
-    ASSERT_EQ(a.velocity[i], b.velocity[i]) << "particle " << i;
-  }
-  ASSERT_EQ(a.loads.history().size(), b.loads.history().size());
-  for (std::size_t k = 0; k < a.loads.history().size(); ++k) {
-    EXPECT_EQ(a.loads.history()[k].bodies[0].total.force,
-              b.loads.history()[k].bodies[0].total.force);
-    EXPECT_EQ(a.loads.history()[k].bodies[0].total.moment,
-              b.loads.history()[k].bodies[0].total.moment);
+  // The culling (the bounding cylinder about the spin axis, then the per-group spheres) on and
+  // off: a propeller blade milling a small fed block, and a spinning cylinder whose hits all lie
+  // at the edge of its bounding cylinder, on its side and on its end cap.
+  using Scene = std::function<std::string(const std::string&)>;
+  const std::vector<std::pair<std::string, Scene>> scenes = {
+      {"milling", [](const std::string& c) { return test::miniMillingScene("", c); }},
+      {"cylinder side", [](const std::string& c) { return spinningCylinderScene(true, c); }},
+      {"cylinder end", [](const std::string& c) { return spinningCylinderScene(false, c); }}};
+  for (const auto& [name, scene] : scenes) {
+    SCOPED_TRACE(name);
+    const auto on = test::modelFromToml(scene("group_culling = true"));
+    const auto off = test::modelFromToml(scene("group_culling = false"));
+    ASSERT_EQ(on->bodies[0].groupSpheres.size(), on->bodies[0].mesh.groupNames.size());
+    State a = makeInitialState(*on), b = makeInitialState(*off);
+    while (static_cast<long>(a.step) < on->time.steps) {
+      step(*on, a);
+      step(*off, b);
+    }
+    ASSERT_GT(a.contactEvents, 0u) << "the body never reached the ice";
+    EXPECT_EQ(a.contactEvents, b.contactEvents);
+    for (std::size_t i = 0; i < a.position.size(); ++i) {
+      ASSERT_EQ(a.position[i], b.position[i]) << "particle " << i;
+      ASSERT_EQ(a.velocity[i], b.velocity[i]) << "particle " << i;
+    }
+    ASSERT_EQ(a.loads.history().size(), b.loads.history().size());
+    for (std::size_t k = 0; k < a.loads.history().size(); ++k) {
+      EXPECT_EQ(a.loads.history()[k].bodies[0].total.force,
+                b.loads.history()[k].bodies[0].total.force);
+      EXPECT_EQ(a.loads.history()[k].bodies[0].total.moment,
+                b.loads.history()[k].bodies[0].total.moment);
+    }
   }
 }

@@ -41,6 +41,15 @@ bool RigidBody::segmentNearGroups(const Vec3& a, const Vec3& b, double margin) c
   return false;
 }
 
+bool RigidBody::nearCylinder(const BodyPose& pose, const Vec3& p, double margin) const {
+  const Vec3 offset = p - pose.translation;
+  const Vec3 axis = pose.rotation.col(0);  // body +x in the world
+  const double axial = offset.dot(axis);
+  if (axial < axialMin - margin || axial > axialMax + margin) return false;
+  const double reach = radialMax + margin;
+  return (offset - axial * axis).squaredNorm() <= reach * reach;
+}
+
 namespace {
 
 // Bounding spheres of the panel groups: centre of each group's vertex box, radius to its
@@ -115,6 +124,21 @@ RigidBody makeRigidBody(const BodySpec& spec, double dx) {
   body.axisFrame = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), spec.axis).toRotationMatrix();
   body.boundingRadius = body.mesh.boundingRadius();
   body.groupSpheres = groupBoundingSpheres(body.mesh);
+  if (!body.mesh.vertices.empty()) {
+    body.axialMin = HUGE_VAL;
+    body.axialMax = -HUGE_VAL;
+    double radial2 = 0;
+    for (const Vec3& v : body.mesh.vertices) {
+      body.axialMin = std::min(body.axialMin, v.x());
+      body.axialMax = std::max(body.axialMax, v.x());
+      radial2 = std::max(radial2, v.y() * v.y() + v.z() * v.z());
+    }
+    // Widened by a relative 1e-9 against round-off, as the group spheres are.
+    const double slack = 1e-9 * body.boundingRadius;
+    body.axialMin -= slack;
+    body.axialMax += slack;
+    body.radialMax = std::sqrt(radial2) + slack;
+  }
   // Cells of about two lattice spacings: a step's body-frame segment spans one or two cells.
   // Not much below the panels' size either: a large body of coarse panels (a sphere of 5 m
   // in 32 x 16 panels, at R / 64) put each triangle in a thousand cells, and the grid took

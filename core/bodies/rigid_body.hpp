@@ -25,6 +25,13 @@ struct RigidBody {
     double radius = 0;           // [m]
   };
   std::vector<Sphere> groupSpheres;
+  // The bounding cylinder about the spin axis (body +x), the same in the world frame since the
+  // body turns about that axis: every vertex has axialMin <= x <= axialMax and y^2 + z^2 <=
+  // radialMax^2 [m]. A propeller's blades span its disk but little of its shaft, so the
+  // cylinder holds far less of a block than the bounding sphere does.
+  double axialMin = 0, axialMax = 0, radialMax = 0;
+  // True when world point p lies within `margin` of that cylinder, the body at `pose`.
+  bool nearCylinder(const BodyPose& pose, const Vec3& p, double margin) const;
   // True when segment a -> b (body frame) comes within `margin` of some group's sphere.
   bool segmentNearGroups(const Vec3& a, const Vec3& b, double margin) const;
 

@@ -42,6 +42,13 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
     const BodyPose after = body.poseAt(t_s + dt_s);
     const bool continuous = body.spec.detection == ContactDetection::Continuous;
     const double reach = body.boundingRadius;
+    // With the culling on, the bounding cylinder's test follows the sphere's: the body-frame
+    // segment of the step is at most the particle's travel, the body's own and the turn of
+    // the body about its axis (|omega| dt times the start point's distance from the centre)
+    // long, and a segment that meets the cylinder ends within that distance of it. The
+    // sphere's test is about the pose at the step's end, as the grid's entry test is.
+    const double bodyTravel = (after.translation - before.translation).norm();
+    const double turn = body.angularVelocity().norm() * dt_s;
     const bool culled = body.spec.groupCulling && !body.groupSpheres.empty();
     const int threads = omp_get_max_threads();
     std::vector<std::vector<ContactEvent>> events(static_cast<std::size_t>(threads));
@@ -70,6 +77,10 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
         const double travel = (xNew - xOld).norm();
         if ((xNew - after.translation).norm() > reach + travel + offset) continue;
         ++candidates;
+        const double near = travel + offset + bodyTravel;
+        if (culled && !body.nearCylinder(after, xNew, near + turn * (reach + near + travel))) {
+          continue;
+        }
         const Vec3 yNew = after.rotation.transpose() * (xNew - after.translation);
         SegmentHit hit;
         if (continuous) {

@@ -19,48 +19,64 @@ namespace {
 // of its wall time against running them on one thread; docs/performance.md).
 constexpr std::size_t kParallelParticleLoopMin = 2048;
 
+// What a pass over the particles does besides the half kick.
+enum class Drift { No, Yes };
+
+// One pass over the particles for the half kick, the absorbing layers and, at the start of a
+// step, the drift: on small models each loop is a few microseconds, and a fork and join of
+// the team and a sweep of the arrays apiece cost as much as the loop's work (the default
+// scene's kick, layers, copy and drift were four passes a half step).
+//
+// Held particles move at the feed velocity whatever their bonds pull; what the bonds pull on
+// them is the support's reaction, booked for the momentum balance.
+//
 // The absorbing layers (ice.auto_absorbing_horizons, boundary.absorbing_faces): each layer
 // particle's velocity relative to the rigid motion decays by exp(-rate dt/2) per half step,
 // unconditionally stable however large rate dt is. The momentum it takes is the far field's
 // reaction, booked like the supports'. Pieces detached from the main block are left alone: the
 // layer stands for the ice beyond its faces, which a broken-off piece is no longer attached to
 // (damped toward the feed, a piece would be carried back into the blades; docs/model-no-more.md).
-void absorb(const Model& model, State& state) {
+//
+// The drift keeps x(t) for the panels' swept contact first; an indenter does not need it.
+void halfKick(const Model& model, State& state, double halfDt, Drift drift) {
+  const double inverseMass = 1.0 / model.particleMass;
+  const double dt = model.time.dt;
+  const Vec3 feed = model.scene.boundary.feedVelocity;
   const Vec3 rigid = rigidVelocity(model.scene);
+  const bool layers = !model.absorbHalfStepDecay.empty();
+  const bool drifts = drift == Drift::Yes;
+  const bool keepsPrevious =
+      drifts && std::any_of(model.bodies.begin(), model.bodies.end(),
+                            [](const RigidBody& b) { return !b.spec.indenterStiffness; });
   const std::size_t n = model.particleCount();
   double px = 0, py = 0, pz = 0, kineticChange = 0;
 #pragma omp parallel for schedule(static) reduction(+ : px, py, pz, kineticChange) \
     if (n >= kParallelParticleLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
-    const double decay = model.absorbHalfStepDecay[i];
-    if (decay == 1 || state.layerDetached[i]) continue;
-    const Vec3 before = state.velocity[i];
-    state.velocity[i] = rigid + decay * (before - rigid);
-    const Vec3 change = state.velocity[i] - before;
-    px += change.x();
-    py += change.y();
-    pz += change.z();
-    kineticChange += state.velocity[i].squaredNorm() - before.squaredNorm();
-  }
-  state.supportImpulseOnIce += model.particleMass * Vec3(px, py, pz);
-  state.ledger.layerLoss -= 0.5 * model.particleMass * kineticChange;
-}
-
-// Held particles move at the feed velocity whatever their bonds pull; what the bonds pull
-// on them is the support's reaction, booked for the momentum balance.
-void halfKick(const Model& model, State& state, double halfDt) {
-  const double inverseMass = 1.0 / model.particleMass;
-  const Vec3 feed = model.scene.boundary.feedVelocity;
-  const std::size_t n = model.particleCount();
-#pragma omp parallel for schedule(static) if (n >= kParallelParticleLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (model.held[i]) {
-      state.velocity[i] = feed;
-    } else {
-      state.velocity[i] += (halfDt * inverseMass) * state.force[i];
+    Vec3 v =
+        model.held[i] ? feed : Vec3(state.velocity[i] + (halfDt * inverseMass) * state.force[i]);
+    if (layers) {
+      const double decay = model.absorbHalfStepDecay[i];
+      if (decay != 1 && !state.layerDetached[i]) {
+        const Vec3 before = v;
+        v = rigid + decay * (before - rigid);
+        const Vec3 change = v - before;
+        px += change.x();
+        py += change.y();
+        pz += change.z();
+        kineticChange += v.squaredNorm() - before.squaredNorm();
+      }
+    }
+    state.velocity[i] = v;
+    if (drifts) {
+      if (keepsPrevious) state.work.previousPosition[i] = state.position[i];
+      state.position[i] += dt * v;
     }
   }
-  if (!model.absorbHalfStepDecay.empty()) absorb(model, state);
+  if (layers) {
+    state.supportImpulseOnIce += model.particleMass * Vec3(px, py, pz);
+    state.ledger.layerLoss -= 0.5 * model.particleMass * kineticChange;
+  }
   state.supportImpulseOnIce -= halfDt * state.heldForce;
   state.ledger.supportWork -= halfDt * state.heldForce.dot(feed);
   state.contactImpulseOnIce += halfDt * state.indenterForce.force;
@@ -92,23 +108,13 @@ void evaluateForces(const Model& model, State& state) {
 StepStats step(const Model& model, State& state) {
   StepStats stats;
   const double dt = model.time.dt;
-  const std::size_t n = model.particleCount();
-
-  halfKick(model, state, 0.5 * dt);
-  // x(t) for the panels' swept contact; an indenter does not need it, and on a large model
-  // the copy is a measurable part of the step (2.5 MB a step on the disk benchmark).
-  const bool swept = std::any_of(model.bodies.begin(), model.bodies.end(),
-                                 [](const RigidBody& b) { return !b.spec.indenterStiffness; });
-  if (swept) state.work.previousPosition = state.position;
-#pragma omp parallel for schedule(static) if (n >= kParallelParticleLoopMin)
-  for (std::size_t i = 0; i < n; ++i) state.position[i] += dt * state.velocity[i];
-
+  halfKick(model, state, 0.5 * dt, Drift::Yes);
   stats.contact = resolveContacts(model, state, state.time, dt);
   state.time += dt;
   ++state.step;
   evaluateForces(model, state);
   refreshLayerDetached(model, state);
-  halfKick(model, state, 0.5 * dt);
+  halfKick(model, state, 0.5 * dt, Drift::No);
   stats.sampled = state.loads.sampleIfDue(state.time, model.bodies);
   if (stats.sampled) state.activeHistory.emplace_back(state.time, state.activeFraction);
   return stats;
