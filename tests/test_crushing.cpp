@@ -68,6 +68,48 @@ TEST(GranularContact, FrictionOpposesSlipAndIsBoundedByCoulomb) {
   EXPECT_LT(slow.onJ.y(), 0);
 }
 
+// The short-range repulsion, which is all that resists compaction once bonds have yielded or
+// broken, gives a medium of grains dx apart the stiffness k / dx. With Silling's k = 15 c V^2
+// / delta that stiffness falls as m^-5 at a fixed horizon; with ice.short_range_modulus it is
+// the same at every m. Measured as the repulsion's energy per unit volume of a block squeezed
+// uniformly to 0.85 of its size (each lattice pair then inside its contact distance).
+double squeezedRepulsionPerVolume(double horizonFactor, const std::string& modulus) {
+  std::vector<std::string> overrides = {"ice.horizon_factor=" + std::to_string(horizonFactor)};
+  if (!modulus.empty()) overrides.push_back("ice.short_range_modulus=" + modulus);
+  const auto model = test::modelFromToml(R"(
+[ice]
+size = [0.008, 0.008, 0.008]
+dx = 0.001
+youngs_modulus = 5e9
+fracture_energy = 2.0
+[time]
+steps = 1
+)",
+                                         overrides);
+  State state = makeInitialState(*model);
+  for (Vec3& p : state.position) p *= 0.85;  // about the block centre, the origin
+  computeForces(*model, state);
+  return state.shortRangeEnergy /
+         (static_cast<double>(model->particleCount()) * model->material.volume);
+}
+
+TEST(GranularContact, ShortRangeModulusKeepsTheMediumStiffnessAtAnyM) {
+  const double silling4 = squeezedRepulsionPerVolume(4.0, "");
+  const double silling72 = squeezedRepulsionPerVolume(7.2, "");
+  ASSERT_GT(silling72, 0);
+  // Silling's k: the same squeeze stores (7.2 / 4)^5 = 18.9 times less at m = 7.2.
+  EXPECT_NEAR(silling4 / silling72, std::pow(7.2 / 4.0, 5), 1e-6 * std::pow(7.2 / 4.0, 5));
+  const double modulus4 = squeezedRepulsionPerVolume(4.0, "6.33e7");
+  const double modulus72 = squeezedRepulsionPerVolume(7.2, "6.33e7");
+  ASSERT_GT(modulus72, 0);
+  EXPECT_NEAR(modulus4 / modulus72, 1.0, 1e-9);
+  // And the medium is as stiff as asked: k = 6.33e7 Pa x dx.
+  const auto small = test::modelFromToml(
+      "[ice]\nsize = [0.004, 0.004, 0.004]\ndx = 0.001\nyoungs_modulus = 5e9\n"
+      "fracture_energy = 2\nshort_range_modulus = 6.33e7\n[time]\nsteps = 1\n");
+  EXPECT_NEAR(pmbShortRangeStiffness(small->material), 6.33e7 * 0.001, 1e-3);
+}
+
 // Every kernel path yields as the reference: the partner-list rows and the lattice stencil,
 // each with the generic pass and the vector pass of every instruction set this CPU runs, in
 // double, over successive deformations (the plastic set carries over, in the stencil's own

@@ -24,6 +24,7 @@ double pmbYieldStretch(double compressiveStrength, double youngsModulus) {
 }
 
 double pmbShortRangeStiffness(const PmbMaterial& material) {
+  if (material.shortRangeModulus > 0) return material.shortRangeModulus * material.dx;
   return 15.0 * material.micromodulus * material.volume * material.volume / material.horizon;
 }
 
@@ -46,6 +47,7 @@ PmbMaterial makeMaterial(const IceSpec& ice) {
                           : pmbCriticalStretch(ice.fractureEnergy, m.bulkModulus, m.horizon);
   m.fractureEnergy = pmbFractureEnergy(m.criticalStretch, m.bulkModulus, m.horizon);
   m.alpha = ice.alpha;
+  m.shortRangeModulus = ice.shortRangeModulus.value_or(0);
   m.yieldStretch = ice.compressiveStrength
                        ? pmbYieldStretch(*ice.compressiveStrength, m.youngsModulus)
                        : std::numeric_limits<double>::infinity();

@@ -20,6 +20,8 @@ struct PmbMaterial {
   double yieldStretch = 0;
   bool crushes() const { return yieldStretch < 1e300; }
   double fractureEnergy = 0;  // G0 implied by s00 [J/m^2]
+  // k = shortRangeModulus * dx for the short-range repulsion; 0: Silling & Askari's k.
+  double shortRangeModulus = 0;  // [Pa]
 };
 
 // c = 18 kappa / (pi delta^4)  (Silling & Askari 2005, eq. 15).
@@ -38,7 +40,11 @@ inline constexpr double kUniaxialYieldFactor = 1.0;
 double pmbYieldStretch(double compressiveStrength, double youngsModulus);
 
 // Stiffness of the short-range repulsion between particles closer than their contact
-// distance, 15 c V^2 / delta [N/m] (Silling & Askari 2005, short-range forces; LAMMPS peri/pmb).
+// distance [N/m]: 15 c V^2 / delta (Silling & Askari 2005, short-range forces; LAMMPS
+// peri/pmb), or shortRangeModulus * dx when the scene gives one. Silling's k makes a medium of
+// grains dx apart about 86 kappa / m^5 stiff: at m = 3 a third of the ice's bulk modulus, at a
+// fixed horizon and m = 7.2 only 15 MPa for ice, three times its crushing strength. A modulus
+// times dx keeps the medium's stiffness (k / dx) the same at every m.
 double pmbShortRangeStiffness(const PmbMaterial& material);
 
 PmbMaterial makeMaterial(const IceSpec& ice);

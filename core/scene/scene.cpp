@@ -135,6 +135,7 @@ IceSpec readIce(TableReader r) {
   const std::string pv = r.string("partial_volume", "none", {"none", "lammps"});
   ice.partialVolume = pv == "lammps" ? PartialVolume::LammpsTaper : PartialVolume::None;
   ice.shortRange = r.boolean("short_range", true);
+  ice.shortRangeModulus = r.optionalNumber("short_range_modulus", 0, 1e13, true);
   ice.activeRegion = r.boolean("active_region", false);
   ice.activeTolerance = r.number("active_tolerance", 1e-12, 0, 1);
   ice.initialVelocity = r.vec3("initial_velocity", Vec3::Zero());

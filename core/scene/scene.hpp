@@ -65,6 +65,11 @@ struct IceSpec {
   double crushedFriction = 0;      // mu [-]
   PartialVolume partialVolume = PartialVolume::None;
   bool shortRange = true;  // repulsion between particles that are not bonded
+  // The repulsion's stiffness per pair as k = shortRangeModulus * dx [Pa], the same granular
+  // medium at any m = delta / dx. Unset: Silling & Askari's 15 c V^2 / delta, which at a fixed
+  // horizon falls as m^-5 and made the crushed ice 4x softer at m = 7.2 than at m = 5.4
+  // (docs/milling-physics.md, "Convergence").
+  std::optional<double> shortRangeModulus;
   // Active region (core/physics/pmb_forces_fast.cpp): bonds whose two particles have both stayed
   // within `activeTolerance` [m] of the rigid motion (v_rigid t) are skipped; a particle
   // that departs from it wakes for good. Tolerance 0 (or activeRegion false) evaluates all.
