@@ -186,6 +186,9 @@ std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout) {
   applyOrder(model->held, order);
   if (!model->absorbRate.empty()) applyOrder(model->absorbRate, order);
   model->bonds = buildBonds(model->reference, mat.horizon, mat.dx, scene.ice.partialVolume);
+  for (std::size_t i = 0; i < model->held.size(); ++i) {
+    if (model->held[i]) model->heldIndex.push_back(static_cast<std::uint32_t>(i));
+  }
 
   for (std::size_t b = 0; b < scene.bodies.size(); ++b) {
     const RigidBody& body = model->bodies[b];

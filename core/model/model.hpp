@@ -28,6 +28,9 @@ struct Model {
   PmbMaterial material;
   std::vector<Vec3> reference;     // particle reference positions [m]
   std::vector<std::uint8_t> held;  // 1: moves with the feed velocity (boundary condition)
+  // The held particles' indices, ascending: the supports' reaction sums over them alone, in
+  // the order a walk over `held` would (a sixth of the resolved scene is held).
+  std::vector<std::uint32_t> heldIndex;
   // Per particle, the rate [1/s] at which the absorbing layers damp its velocity toward the
   // rigid motion (ice.auto_absorbing_horizons, boundary.absorbing_faces); empty: no layer.
   std::vector<float> absorbRate;

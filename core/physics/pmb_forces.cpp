@@ -216,9 +216,7 @@ double bondEnergy(const Model& model, const State& state, std::uint32_t i, std::
 
 Vec3 heldForceSum(const Model& model, const State& state) {
   Vec3 sum = Vec3::Zero();
-  for (std::size_t i = 0; i < model.particleCount(); ++i) {
-    if (model.held[i]) sum += state.force[i];
-  }
+  for (std::uint32_t i : model.heldIndex) sum += state.force[i];
   return sum;
 }
 

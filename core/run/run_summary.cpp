@@ -160,6 +160,17 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
   j["critical_stretch"] = model.material.criticalStretch;
   j["fracture_energy_J_per_m2"] = model.material.fractureEnergy;
   j["bulk_modulus_Pa"] = model.material.bulkModulus;
+  // k / dx: how stiff the short-range repulsion makes a medium of grains dx apart (Silling's
+  // k falls as m^-5 at a fixed horizon; ice.short_range_modulus fixes it).
+  j["short_range_medium_modulus_Pa"] = pmbShortRangeStiffness(model.material) / model.material.dx;
+  // The stable bound were a particle's bonds all elastic and it also squeezed against all 18
+  // lattice neighbours of its first two shells at once (both engage at 10 % compression): the
+  // scene's time step is bounded by the bonds alone (dt_bound_s), so a dt_s above this one
+  // relies on such compaction being rare (docs/milling-physics.md, "Convergence").
+  const double repulsionRate = 18.0 * pmbShortRangeStiffness(model.material) /
+                               (2.0 * model.particleMass);  // 1 / dt^2 of the repulsion alone
+  j["dt_bound_with_short_range_s"] =
+      1.0 / std::sqrt(1.0 / (model.time.stableBound * model.time.stableBound) + repulsionRate);
   j["dt_bound_s"] = model.time.stableBound;
   j["dt_s"] = model.time.dt;
   j["steps"] = model.time.steps;
