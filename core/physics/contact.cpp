@@ -64,41 +64,23 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
     // (docs/milling-physics.md, "Energy balance").
     double impulseWork = 0, placementWork = 0, kineticGain = 0;
     const double mass = model.particleMass;
-    // Two passes: the cheap culls over every particle, then the segment tests over the
-    // particles that pass them. Those lie where the blades are, a few hundred indices of a
-    // spatially sorted block, so one static split of all particles gave one thread nearly all
-    // the segment tests while the other waited; a split of the list shares them. Both passes
-    // keep ascending particle order (static schedules split in thread order), so the events,
-    // and with them the loads, are summed in the same order as by one thread.
-    std::vector<std::vector<std::uint32_t>> nearBody(static_cast<std::size_t>(threads));
-    std::vector<std::uint32_t> tested;
 #pragma omp parallel num_threads(threads) reduction(+ : candidates, impulseWork, placementWork, \
                                                         kineticGain)
     {
-      const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-      auto& mine = events[thread];
-      auto& near = nearBody[thread];
+      auto& mine = events[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         if (model.held[i]) continue;
         const Vec3& xNew = state.position[i];
+        const Vec3& xOld = state.work.previousPosition[i];
         // Swept-volume culling: only particles that can touch the body this step.
-        const double travel = (xNew - state.work.previousPosition[i]).norm();
+        const double travel = (xNew - xOld).norm();
         if ((xNew - after.translation).norm() > reach + travel + offset) continue;
         ++candidates;
-        const double margin = travel + offset + bodyTravel;
-        if (culled && !body.nearCylinder(after, xNew, margin + turn * (reach + margin + travel))) {
+        const double near = travel + offset + bodyTravel;
+        if (culled && !body.nearCylinder(after, xNew, near + turn * (reach + near + travel))) {
           continue;
         }
-        near.push_back(static_cast<std::uint32_t>(i));
-      }
-#pragma omp single
-      for (const auto& list : nearBody) tested.insert(tested.end(), list.begin(), list.end());
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < tested.size(); ++k) {
-        const std::uint32_t i = tested[k];
-        const Vec3& xNew = state.position[i];
-        const Vec3& xOld = state.work.previousPosition[i];
         const Vec3 yNew = after.rotation.transpose() * (xNew - after.translation);
         SegmentHit hit;
         if (continuous) {
@@ -137,7 +119,8 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
         kineticGain += 0.5 * mass * (vAfter.squaredNorm() - vBefore.squaredNorm());
         state.position[i] = placed;
         state.velocity[i] = vAfter;
-        mine.push_back({i, body.mesh.group[hit.panel], impulse, placed});
+        mine.push_back(
+            {static_cast<std::uint32_t>(i), body.mesh.group[hit.panel], impulse, placed});
       }
     }
     stats.candidates += candidates;
