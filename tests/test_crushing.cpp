@@ -110,6 +110,32 @@ TEST(GranularContact, ShortRangeModulusKeepsTheMediumStiffnessAtAnyM) {
   EXPECT_NEAR(pmbShortRangeStiffness(small->material), 6.33e7 * 0.001, 1e-3);
 }
 
+// The worst-case bound with the repulsion tends to the bonds' own as the medium softens, and
+// its 1/dt^2 excess over it scales with the medium's modulus.
+TEST(GranularContact, BoundWithRepulsionFollowsTheMediumStiffness) {
+  const std::string block =
+      "[ice]\nsize = [0.004, 0.004, 0.004]\ndx = 0.001\nyoungs_modulus = 5e9\n"
+      "fracture_energy = 2\n[boundary]\nheld_face = \"+x\"\n[time]\nsteps = 1\n";
+  const auto soft = test::modelFromToml(block, {"ice.short_range_modulus=1"});
+  const auto stiff = test::modelFromToml(block, {"ice.short_range_modulus=1e9"});
+  const auto tenth = test::modelFromToml(block, {"ice.short_range_modulus=1e8"});
+  const double bound = stiff->time.stableBound;
+  EXPECT_NEAR(stableTimeStepWithRepulsion(*soft), bound, 1e-6 * bound);
+  const double excessStiff =
+      std::pow(stableTimeStepWithRepulsion(*stiff), -2) - std::pow(bound, -2);
+  const double excessTenth =
+      std::pow(stableTimeStepWithRepulsion(*tenth), -2) - std::pow(bound, -2);
+  EXPECT_GT(excessStiff, 0);
+  EXPECT_NEAR(excessTenth / excessStiff, 0.1, 1e-9);
+  // The held face's list is the held flags in ascending order.
+  std::vector<std::uint32_t> held;
+  for (std::uint32_t i = 0; i < stiff->held.size(); ++i) {
+    if (stiff->held[i]) held.push_back(i);
+  }
+  ASSERT_FALSE(held.empty());
+  EXPECT_EQ(stiff->heldIndex, held);
+}
+
 // Every kernel path yields as the reference: the partner-list rows and the lattice stencil,
 // each with the generic pass and the vector pass of every instruction set this CPU runs, in
 // double, over successive deformations (the plastic set carries over, in the stencil's own

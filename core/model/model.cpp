@@ -157,6 +157,13 @@ double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::s
   return dt;
 }
 
+double stableTimeStepWithRepulsion(const Model& model) {
+  const double bound = model.time.stableBound;
+  const double repulsionRate =
+      18.0 * pmbShortRangeStiffness(model.material) / (2.0 * model.particleMass);
+  return 1.0 / std::sqrt(1.0 / (bound * bound) + repulsionRate);
+}
+
 std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout) {
   auto model = std::make_shared<Model>();
   model->scene = scene;

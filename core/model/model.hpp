@@ -66,6 +66,13 @@ std::vector<std::string> removedReflectingFaces(const Model& model);
 // dt_crit = min_i sqrt(2 rho / sum_j V_j beta_ij c / |xi_ij|)  (Silling & Askari 2005, eq. 35).
 double stableTimeStep(const PmbMaterial& material, const BondList& bonds, std::size_t particles);
 
+// The bound were a particle's bonds all elastic and it also squeezed against all 18 lattice
+// neighbours of its first two shells at once (bonded pairs' repulsion engages at 10 %
+// compression): 1/dt^2 = 1/dt_crit^2 + 18 k / (2 m). The scene's dt is bounded by the bonds
+// alone, so a dt above this one relies on such compaction being rare (docs/milling-physics.md,
+// "The stable step with the medium").
+double stableTimeStepWithRepulsion(const Model& model);
+
 // Builds and validates the model; throws InputError naming the scene key at fault (dt above
 // the bound, a body overlapping the ice at t = 0, ...). `layout`: how its bonds are walked
 // (the run's choice, core/run/stepping_plan.hpp, or a checkpoint's).

@@ -144,9 +144,7 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
   // The instruction set of the bond passes, and the ones this CPU could have run.
   j["simd"] = simdTargetName(model.simd);
   j["simd_runnable"] = runnableSimdTargetList();
-  std::size_t held = 0;
-  for (auto h : model.held) held += h;
-  j["held_particles"] = held;
+  j["held_particles"] = model.heldIndex.size();
   std::size_t absorbing = 0;
   for (float r : model.absorbRate) absorbing += r > 0;
   j["absorbing_particles"] = absorbing;
@@ -163,14 +161,7 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
   // k / dx: how stiff the short-range repulsion makes a medium of grains dx apart (Silling's
   // k falls as m^-5 at a fixed horizon; ice.short_range_modulus fixes it).
   j["short_range_medium_modulus_Pa"] = pmbShortRangeStiffness(model.material) / model.material.dx;
-  // The stable bound were a particle's bonds all elastic and it also squeezed against all 18
-  // lattice neighbours of its first two shells at once (both engage at 10 % compression): the
-  // scene's time step is bounded by the bonds alone (dt_bound_s), so a dt_s above this one
-  // relies on such compaction being rare (docs/milling-physics.md, "Convergence").
-  const double repulsionRate = 18.0 * pmbShortRangeStiffness(model.material) /
-                               (2.0 * model.particleMass);  // 1 / dt^2 of the repulsion alone
-  j["dt_bound_with_short_range_s"] =
-      1.0 / std::sqrt(1.0 / (model.time.stableBound * model.time.stableBound) + repulsionRate);
+  j["dt_bound_with_short_range_s"] = stableTimeStepWithRepulsion(model);
   j["dt_bound_s"] = model.time.stableBound;
   j["dt_s"] = model.time.dt;
   j["steps"] = model.time.steps;
