@@ -22,6 +22,7 @@
 #include "core/run/probe_cache.hpp"
 #include "core/run/run_estimate.hpp"
 #include "core/run/snapshot_builder.hpp"
+#include "core/run/stepping_plan.hpp"
 #include "render/charts.hpp"
 #include "render/offscreen_context.hpp"
 #include "render/scene_view.hpp"
@@ -225,6 +226,28 @@ ChartSpec metricByVariantChart(const Study& study, std::size_t metric) {
   return chart;
 }
 
+// The cost estimate of one variant, as `propice run` would show it. The study steps on the
+// calling thread's OpenMP threads (all cores unless --threads), with the stencil where it
+// applies (runToEnd builds with BondLayout::Best). The variant's model is built and a step of
+// it timed, as `run` does: the probe's figures alone, without the scene's bodies, supports and
+// layers, put the milling variants at m = 3 at 0.50-0.70 of their wall time (the resolved
+// scene at dx 5-2.1 mm, 2026-12-24), where a timed step put the same run within 15 %. Above
+// kTimedStepMaxBonds, where the step is not timed and the model would be built only to be
+// dropped, the scene's counts stand.
+struct StudyEstimate {
+  double expectedWallTime_s = 0;
+  bool stepTimedOnModel = false;
+};
+StudyEstimate estimateStudyVariant(const Scene& scene) {
+  const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
+  const int threads = omp_get_max_threads();
+  const RunEstimate counts = estimateRun(scene);
+  RunSize size = runSizeOf(counts);
+  if (size.bonds <= kTimedStepMaxBonds) size = timedRunSizeOf(*buildModel(scene), probe, threads);
+  const CostEstimate cost = estimateCost(probe, size, size.stencilPossible, threads);
+  return {cost.expectedWallTime, cost.stepTimedOnModel};
+}
+
 int runConvergence(const ConvergenceArgs& args) {
   std::vector<StudyAxis> axes;
   for (const std::string& v : args.vary) axes.push_back(parseStudyAxis(v));
@@ -237,27 +260,25 @@ int runConvergence(const ConvergenceArgs& args) {
       stderr, "study convergence: %s, %zu variants x %d histories%s\n",
       study.baseScene().name.c_str(), study.variants().size(), study.histories(),
       args.from_s > 0 ? (", load metrics from t = " + fmt(args.from_s) + " s").c_str() : "");
-  // The cost estimate of each variant, as `propice run` would show it; the study steps on
-  // the calling thread's OpenMP threads (all cores unless --threads), with the stencil where
-  // it applies (runToEnd builds with BondLayout::Best).
   std::vector<double> estimated;
   double estimatedTotal = 0;
+  int timedVariants = 0;
   for (const StudyVariant& v : study.variants()) {
     std::vector<std::string> overrides = args.overrides;
     for (const std::string& o : v.overrides()) overrides.push_back(o);
     try {
-      const Scene scene = loadScene(args.scene, overrides);
-      const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
-      const RunSize size = runSizeOf(estimateRun(scene));
-      estimated.push_back(
-          estimateCost(probe, size, size.stencilPossible, omp_get_max_threads()).expectedWallTime);
+      const StudyEstimate e = estimateStudyVariant(loadScene(args.scene, overrides));
+      estimated.push_back(e.expectedWallTime_s);
+      timedVariants += e.stepTimedOnModel ? 1 : 0;
     } catch (const InputError&) {
       estimated.push_back(0);  // the variant fails when it runs, and says why then
     }
     estimatedTotal += estimated.back() * study.histories();
   }
-  std::fprintf(stderr, "  expected stepping time about %s (cost estimate, machine probe)\n",
-               formatDuration(estimatedTotal).c_str());
+  std::fprintf(stderr,
+               "  expected stepping time about %s (cost estimate, machine probe; %d of %zu "
+               "variants' steps timed on their initial state)\n",
+               formatDuration(estimatedTotal).c_str(), timedVariants, study.variants().size());
   study.run([&](std::size_t i, std::size_t n, const VariantResult& r) {
     if (!r.failure.empty()) {
       std::fprintf(stderr, "[%zu/%zu] %s: failed: %s\n", i + 1, n, r.variant.label().c_str(),

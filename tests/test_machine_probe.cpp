@@ -372,6 +372,26 @@ TEST(CostEstimate, TimedStepOfTheModelIsTheStepInItsLayout) {
   const SteppingPlan plan = planStepping(f, size, 0, {}, BondLayout::Best, 2);
   EXPECT_EQ(plan.threads, 1);
   EXPECT_NE(plan.why.find("timed on this scene's initial state"), std::string::npos) << plan.why;
+  EXPECT_EQ(plan.why.find("cores busy"), std::string::npos) << plan.why;
+  // A step timed while other processes shared the cores is named: the estimate is the load's.
+  size.timedOtherBusyCores = 1.1;
+  const SteppingPlan loaded = planStepping(f, size, 0, {}, BondLayout::Best, 2);
+  EXPECT_NE(loaded.why.find("timed on this scene's initial state while other processes kept 1.1 "
+                            "cores busy"),
+            std::string::npos)
+      << loaded.why;
+  size.timedOtherBusyCores = 0.1;  // below kBusyProbeCores: a quiet machine
+  EXPECT_EQ(planStepping(f, size, 0, {}, BondLayout::Best, 2).why.find("cores busy"),
+            std::string::npos);
+}
+
+TEST(MachineProbe, PerBondCostSurvivesASmallBlockSlowedByLoad) {
+  // The difference of the two blocks' calls, per bond of the difference.
+  EXPECT_DOUBLE_EQ(perBondFromBlocks(1e-3, 1e-4, 1e6, 1e4), 9e-4 / 990000);
+  // The small block slowed beyond the large one: not free bonds but the large block's call.
+  EXPECT_DOUBLE_EQ(perBondFromBlocks(1e-3, 1.2e-3, 1e6, 1e4), 1e-3 / 1e6);
+  // A difference under half the large call is noise as well.
+  EXPECT_DOUBLE_EQ(perBondFromBlocks(1e-3, 6e-4, 1e6, 1e4), 1e-3 / 1e6);
 }
 
 TEST(MachineProbe, TimesTheModelsOwnStepAtEachThreadCount) {
@@ -383,8 +403,15 @@ TEST(MachineProbe, TimesTheModelsOwnStepAtEachThreadCount) {
                          std::filesystem::directory_iterator());
   };
   const std::ptrdiff_t before = threadsNow();
-  const auto times = timeModelSteps(*model, {1, 2});
+  double otherBusyCores = -2;
+  const auto times = timeModelSteps(*model, {1, 2}, &otherBusyCores);
   ASSERT_EQ(times.size(), 2u);
+  // The load beside the timing is measured where /proc/stat exists, else -1.
+  if (std::filesystem::exists("/proc/stat")) {
+    EXPECT_GE(otherBusyCores, 0);
+  } else {
+    EXPECT_EQ(otherBusyCores, -1);
+  }
   EXPECT_EQ(times[0].first, 1);
   EXPECT_EQ(times[1].first, 2);
   for (const auto& [threads, step_s] : times) {

@@ -183,16 +183,13 @@ ThreadCosts probeAt(int threads, const Model& large, const Model& small, const M
   ThreadCosts c;
   c.threads = threads;
   const Timed l = timeBlock(large), s = timeBlock(small), h = timeBlock(huge, false);
-  const double bonds = std::max(1.0, l.bonds - s.bonds);
   const double particles = std::max(1.0, l.particles - s.particles);
-  // A floor far below any machine's cost: timer noise must not make a layout free.
-  constexpr double kFloor_s = 1e-13;
-  c.rowsPerBond_s = std::max(kFloor_s, (l.rows_s - s.rows_s) / bonds);
-  if (l.stencil_s > 0) c.stencilPerBond_s = std::max(kFloor_s, (l.stencil_s - s.stencil_s) / bonds);
-  const double hugeBonds = std::max(1.0, h.bonds - s.bonds);
-  c.largeRowsPerBond_s = std::max(kFloor_s, (h.rows_s - s.rows_s) / hugeBonds);
+  c.rowsPerBond_s = perBondFromBlocks(l.rows_s, s.rows_s, l.bonds, s.bonds);
+  if (l.stencil_s > 0)
+    c.stencilPerBond_s = perBondFromBlocks(l.stencil_s, s.stencil_s, l.bonds, s.bonds);
+  c.largeRowsPerBond_s = perBondFromBlocks(h.rows_s, s.rows_s, h.bonds, s.bonds);
   if (h.stencil_s > 0) {
-    c.largeStencilPerBond_s = std::max(kFloor_s, (h.stencil_s - s.stencil_s) / hugeBonds);
+    c.largeStencilPerBond_s = perBondFromBlocks(h.stencil_s, s.stencil_s, h.bonds, s.bonds);
   }
   c.perParticle_s =
       std::max(0.0, (l.step_s - l.kernelOfStep_s) - (s.step_s - s.kernelOfStep_s)) / particles;
@@ -210,6 +207,15 @@ ThreadCosts probeAt(int threads, const Model& large, const Model& small, const M
 }
 
 }  // namespace
+
+double perBondFromBlocks(double large_s, double small_s, double largeBonds, double smallBonds) {
+  const double bonds = std::max(1.0, largeBonds - smallBonds);
+  const double difference = large_s - small_s;
+  // A floor far below any machine's cost: timer noise must not make a layout free.
+  constexpr double kFloor_s = 1e-13;
+  if (difference >= 0.5 * large_s) return std::max(kFloor_s, difference / bonds);
+  return std::max(kFloor_s, large_s / std::max(1.0, largeBonds));
+}
 
 ProbeKey probeKeyOf(const Scene& scene) {
   ProbeKey k;
@@ -252,9 +258,12 @@ double otherBusyCoresNow(double window_s) {
 }
 
 std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
-                                                   const std::vector<int>& threadCounts) {
+                                                   const std::vector<int>& threadCounts,
+                                                   double* otherBusyCores) {
   std::vector<std::pair<int, double>> times;
+  if (otherBusyCores) *otherBusyCores = -1;
   if (static_cast<double>(model.bonds.size()) > kTimedStepMaxBonds) return times;
+  const OtherLoadMeter load;
   const int before = omp_get_max_threads();
   State scratch = makeInitialState(model);
   for (int threads : threadCounts) {
@@ -265,6 +274,7 @@ std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
   }
   omp_set_num_threads(before);
   releaseThisThreadsTeam();  // as the probe: the stepping thread's team comes later
+  if (otherBusyCores) *otherBusyCores = load.otherBusyCores();
   return times;
 }
 

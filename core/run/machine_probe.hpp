@@ -75,6 +75,13 @@ bool probeTakenUnderLoad(const ProbeFigures& figures);
 // < 0 where there is no /proc/stat.
 double otherBusyCoresNow(double window_s = 0.1);
 
+// The cost of one bond from one kernel call on a large and on a small block: their difference
+// per bond, which takes the per-call overhead out. A difference under half the large block's
+// call is another process's doing (it slowed the small block's batches; under load the
+// difference came out negative and the bonds free, 1e13 updates/s): the large block's whole
+// call per bond, its overhead included, stands for it then.
+double perBondFromBlocks(double large_s, double small_s, double largeBonds, double smallBonds);
+
 // The costs at `threads`: the probed entry with the most threads not above it (a count above
 // the cores probed gains nothing more).
 const ThreadCosts& costsAt(const ProbeFigures& figures, int threads);
@@ -94,8 +101,13 @@ ProbeFigures probeMachine(const ProbeKey& key);
 // docs/performance.md). Empty for a model above kTimedStepMaxBonds bonds, where the bond pass
 // is nearly all of a step and the probe's rates stand for it, and the scratch state would
 // double the run's memory.
+// `otherBusyCores`, when given, receives the cores other processes kept busy meanwhile (< 0:
+// not known or not timed): a step timed on shared cores is the load's as much as the
+// machine's (a 2-thread step of 40 ms against 3.6 ms alone, the full block at dx 2.1 mm beside
+// another 2-thread run, 2026-12-24).
 std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
-                                                   const std::vector<int>& threadCounts);
+                                                   const std::vector<int>& threadCounts,
+                                                   double* otherBusyCores = nullptr);
 constexpr double kTimedStepMaxBonds = 2e7;
 
 // The cores not busy with other processes now: the cores OpenMP sees less the 1-minute load

@@ -61,7 +61,8 @@ RunSize timedRunSizeOf(const Model& model, const ProbeFigures& figures, int fixe
   RunSize size = runSizeOf(model);
   size.timedStencil = size.stencilPossible && model.bondLayout == BondLayout::Best;
   size.timedStep_s =
-      timeModelSteps(model, candidateThreadCounts(figures, fixedThreads, outputs, cores));
+      timeModelSteps(model, candidateThreadCounts(figures, fixedThreads, outputs, cores),
+                     &size.timedOtherBusyCores);
   return size;
 }
 
@@ -120,7 +121,17 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
         why += " (with the frames: " + ms(o.expectedWallTime / size.steps) + ")";
     }
   }
-  if (best.cost.stepTimedOnModel) why += ", timed on this scene's initial state";
+  if (best.cost.stepTimedOnModel) {
+    why += ", timed on this scene's initial state";
+    if (size.timedOtherBusyCores > kBusyProbeCores) {
+      char busy[160];
+      std::snprintf(busy, sizeof busy,
+                    " while other processes kept %.1f cores busy (the estimate holds while they "
+                    "do)",
+                    size.timedOtherBusyCores);
+      why += busy;
+    }
+  }
   if (probeTakenUnderLoad(figures)) {
     char busy[200];
     std::snprintf(busy, sizeof busy,
