@@ -237,6 +237,7 @@ ChartSpec metricByVariantChart(const Study& study, std::size_t metric) {
 struct StudyEstimate {
   double expectedWallTime_s = 0;
   bool stepTimedOnModel = false;
+  double timedOtherBusyCores = -1;  // other processes' cores while the step was timed
 };
 StudyEstimate estimateStudyVariant(const Scene& scene) {
   const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
@@ -245,7 +246,7 @@ StudyEstimate estimateStudyVariant(const Scene& scene) {
   RunSize size = runSizeOf(counts);
   if (size.bonds <= kTimedStepMaxBonds) size = timedRunSizeOf(*buildModel(scene), probe, threads);
   const CostEstimate cost = estimateCost(probe, size, size.stencilPossible, threads);
-  return {cost.expectedWallTime, cost.stepTimedOnModel};
+  return {cost.expectedWallTime, cost.stepTimedOnModel, size.timedOtherBusyCores};
 }
 
 int runConvergence(const ConvergenceArgs& args) {
@@ -263,6 +264,7 @@ int runConvergence(const ConvergenceArgs& args) {
   std::vector<double> estimated;
   double estimatedTotal = 0;
   int timedVariants = 0;
+  double busiest = -1;  // the most cores other processes kept busy while a step was timed
   for (const StudyVariant& v : study.variants()) {
     std::vector<std::string> overrides = args.overrides;
     for (const std::string& o : v.overrides()) overrides.push_back(o);
@@ -270,15 +272,22 @@ int runConvergence(const ConvergenceArgs& args) {
       const StudyEstimate e = estimateStudyVariant(loadScene(args.scene, overrides));
       estimated.push_back(e.expectedWallTime_s);
       timedVariants += e.stepTimedOnModel ? 1 : 0;
+      busiest = std::max(busiest, e.timedOtherBusyCores);
     } catch (const InputError&) {
       estimated.push_back(0);  // the variant fails when it runs, and says why then
     }
     estimatedTotal += estimated.back() * study.histories();
   }
+  std::string load;
+  if (busiest > kBusyProbeCores) {
+    load = "; steps timed while other processes kept up to " + fmt(busiest, 2) +
+           " cores busy are not used";
+  }
   std::fprintf(stderr,
                "  expected stepping time about %s (cost estimate, machine probe; %d of %zu "
-               "variants' steps timed on their initial state)\n",
-               formatDuration(estimatedTotal).c_str(), timedVariants, study.variants().size());
+               "variants' steps timed on their initial state%s)\n",
+               formatDuration(estimatedTotal).c_str(), timedVariants, study.variants().size(),
+               load.c_str());
   study.run([&](std::size_t i, std::size_t n, const VariantResult& r) {
     if (!r.failure.empty()) {
       std::fprintf(stderr, "[%zu/%zu] %s: failed: %s\n", i + 1, n, r.variant.label().c_str(),

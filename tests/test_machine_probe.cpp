@@ -373,14 +373,17 @@ TEST(CostEstimate, TimedStepOfTheModelIsTheStepInItsLayout) {
   EXPECT_EQ(plan.threads, 1);
   EXPECT_NE(plan.why.find("timed on this scene's initial state"), std::string::npos) << plan.why;
   EXPECT_EQ(plan.why.find("cores busy"), std::string::npos) << plan.why;
-  // A step timed while other processes shared the cores is named: the estimate is the load's.
+  // A step timed while other processes shared the cores is not used, and the plan says so.
   size.timedOtherBusyCores = 1.1;
+  EXPECT_FALSE(estimateCost(f, size, true, 2, {}, 2).stepTimedOnModel);
+  EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 2, {}, 2).step_s, probedStep);
   const SteppingPlan loaded = planStepping(f, size, 0, {}, BondLayout::Best, 2);
-  EXPECT_NE(loaded.why.find("timed on this scene's initial state while other processes kept 1.1 "
-                            "cores busy"),
+  EXPECT_NE(loaded.why.find("the step timed on this scene's initial state is not used: other "
+                            "processes kept 1.1 cores busy"),
             std::string::npos)
       << loaded.why;
   size.timedOtherBusyCores = 0.1;  // below kBusyProbeCores: a quiet machine
+  EXPECT_TRUE(estimateCost(f, size, true, 2, {}, 2).stepTimedOnModel);
   EXPECT_EQ(planStepping(f, size, 0, {}, BondLayout::Best, 2).why.find("cores busy"),
             std::string::npos);
 }

@@ -57,7 +57,14 @@ CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool
   const double perBond = perBondAt(figures, k, c.stencil, size.bonds);
   c.step_s = k.perStep_s + size.particles * k.perParticle_s + size.bonds * perBond +
              size.contactCandidates * k.perContactCandidate_s;
-  if (c.stencil == size.timedStencil) {
+  // A step timed while other processes shared the cores is not the machine's: on 2 cores
+  // beside another 2-thread run a team that waits at its barriers for a descheduled thread
+  // loses a time slice at each, and its steps came out 11x the quiet machine's (40 ms against
+  // 3.6, 2026-12-24), while runs made beside the same load took anything from the quiet time
+  // to 70x it. Such a step says how the threads were scheduled in that tenth of a second; the
+  // probe's figures (taken quiet, or named as not) stand instead.
+  const bool timedQuiet = !(size.timedOtherBusyCores > kBusyProbeCores);
+  if (c.stencil == size.timedStencil && timedQuiet) {
     for (const auto& [threadsTimed, step_s] : size.timedStep_s) {
       if (threadsTimed != c.threads || !(step_s > 0)) continue;
       c.step_s = step_s;

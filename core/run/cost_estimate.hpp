@@ -26,7 +26,8 @@ struct RunSize {
   // is the estimate's step in that layout; elsewhere the probe's figures compose it.
   std::vector<std::pair<int, double>> timedStep_s;
   bool timedStencil = false;
-  // The cores other processes kept busy while the step was timed (< 0: not known).
+  // The cores other processes kept busy while the step was timed (< 0: not known); above
+  // kBusyProbeCores the timed step is not used (estimateCost).
   double timedOtherBusyCores = -1;
 };
 RunSize runSizeOf(const Model& model);

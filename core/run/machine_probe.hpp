@@ -102,9 +102,9 @@ ProbeFigures probeMachine(const ProbeKey& key);
 // is nearly all of a step and the probe's rates stand for it, and the scratch state would
 // double the run's memory.
 // `otherBusyCores`, when given, receives the cores other processes kept busy meanwhile (< 0:
-// not known or not timed): a step timed on shared cores is the load's as much as the
-// machine's (a 2-thread step of 40 ms against 3.6 ms alone, the full block at dx 2.1 mm beside
-// another 2-thread run, 2026-12-24).
+// not known or not timed): a step timed on shared cores is not the machine's (a 2-thread step
+// of 40 ms against 3.6 ms alone, the full block at dx 2.1 mm beside another 2-thread run,
+// 2026-12-24), and the estimate leaves it out (estimateCost).
 std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
                                                    const std::vector<int>& threadCounts,
                                                    double* otherBusyCores = nullptr);

@@ -123,14 +123,13 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
   }
   if (best.cost.stepTimedOnModel) {
     why += ", timed on this scene's initial state";
-    if (size.timedOtherBusyCores > kBusyProbeCores) {
-      char busy[160];
-      std::snprintf(busy, sizeof busy,
-                    " while other processes kept %.1f cores busy (the estimate holds while they "
-                    "do)",
-                    size.timedOtherBusyCores);
-      why += busy;
-    }
+  } else if (!size.timedStep_s.empty() && size.timedOtherBusyCores > kBusyProbeCores) {
+    char busy[200];
+    std::snprintf(busy, sizeof busy,
+                  "; the step timed on this scene's initial state is not used: other processes "
+                  "kept %.1f cores busy meanwhile",
+                  size.timedOtherBusyCores);
+    why += busy;
   }
   if (probeTakenUnderLoad(figures)) {
     char busy[200];
