@@ -231,13 +231,15 @@ ChartSpec metricByVariantChart(const Study& study, std::size_t metric) {
 // applies (runToEnd builds with BondLayout::Best). The variant's model is built and a step of
 // it timed, as `run` does: the probe's figures alone, without the scene's bodies, supports and
 // layers, put the milling variants at m = 3 at 0.50-0.70 of their wall time (the resolved
-// scene at dx 5-2.1 mm, 2026-12-24), where a timed step put the same run within 15 %. Above
+// scene at dx 5-2.1 mm, 2026-12-24), a timed step at 1.02-1.31 on a quiet minute of the
+// machine (docs/performance.md, "Studies, and a step timed on shared cores"). Above
 // kTimedStepMaxBonds, where the step is not timed and the model would be built only to be
 // dropped, the scene's counts stand.
 struct StudyEstimate {
   double expectedWallTime_s = 0;
   bool stepTimedOnModel = false;
-  double timedOtherBusyCores = -1;  // other processes' cores while the step was timed
+  // Other processes' cores while the step was timed, where that load left the timing out.
+  double unusedTimingBusyCores = -1;
 };
 StudyEstimate estimateStudyVariant(const Scene& scene) {
   const ProbeFigures probe = cachedProbe(probeKeyOf(scene), defaultProbeCacheOptions());
@@ -246,7 +248,8 @@ StudyEstimate estimateStudyVariant(const Scene& scene) {
   RunSize size = runSizeOf(counts);
   if (size.bonds <= kTimedStepMaxBonds) size = timedRunSizeOf(*buildModel(scene), probe, threads);
   const CostEstimate cost = estimateCost(probe, size, size.stencilPossible, threads);
-  return {cost.expectedWallTime, cost.stepTimedOnModel, size.timedOtherBusyCores};
+  return {cost.expectedWallTime, cost.stepTimedOnModel,
+          timedStepTakenUnderLoad(size) ? size.timedOtherBusyCores : -1};
 }
 
 int runConvergence(const ConvergenceArgs& args) {
@@ -264,7 +267,7 @@ int runConvergence(const ConvergenceArgs& args) {
   std::vector<double> estimated;
   double estimatedTotal = 0;
   int timedVariants = 0;
-  double busiest = -1;  // the most cores other processes kept busy while a step was timed
+  double busiest = -1;  // the most cores other processes kept busy beside an unused timing
   for (const StudyVariant& v : study.variants()) {
     std::vector<std::string> overrides = args.overrides;
     for (const std::string& o : v.overrides()) overrides.push_back(o);
@@ -272,14 +275,14 @@ int runConvergence(const ConvergenceArgs& args) {
       const StudyEstimate e = estimateStudyVariant(loadScene(args.scene, overrides));
       estimated.push_back(e.expectedWallTime_s);
       timedVariants += e.stepTimedOnModel ? 1 : 0;
-      busiest = std::max(busiest, e.timedOtherBusyCores);
+      busiest = std::max(busiest, e.unusedTimingBusyCores);
     } catch (const InputError&) {
       estimated.push_back(0);  // the variant fails when it runs, and says why then
     }
     estimatedTotal += estimated.back() * study.histories();
   }
   std::string load;
-  if (busiest > kBusyProbeCores) {
+  if (busiest >= 0) {
     load = "; steps timed while other processes kept up to " + fmt(busiest, 2) +
            " cores busy are not used";
   }

@@ -43,6 +43,10 @@ RunSize runSizeOf(const Model& model) {
   return s;
 }
 
+bool timedStepTakenUnderLoad(const RunSize& size) {
+  return !size.timedStep_s.empty() && size.timedOtherBusyCores > kBusyProbeCores;
+}
+
 CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool stencil,
                           int threads, const OutputLoad& outputs, int cores) {
   CostEstimate c;
@@ -63,8 +67,7 @@ CostEstimate estimateCost(const ProbeFigures& figures, const RunSize& size, bool
   // 3.6, 2026-12-24), while runs made beside the same load took anything from the quiet time
   // to 70x it. Such a step says how the threads were scheduled in that tenth of a second; the
   // probe's figures (taken quiet, or named as not) stand instead.
-  const bool timedQuiet = !(size.timedOtherBusyCores > kBusyProbeCores);
-  if (c.stencil == size.timedStencil && timedQuiet) {
+  if (c.stencil == size.timedStencil && !timedStepTakenUnderLoad(size)) {
     for (const auto& [threadsTimed, step_s] : size.timedStep_s) {
       if (threadsTimed != c.threads || !(step_s > 0)) continue;
       c.step_s = step_s;

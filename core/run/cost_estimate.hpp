@@ -31,6 +31,9 @@ struct RunSize {
   double timedOtherBusyCores = -1;
 };
 RunSize runSizeOf(const Model& model);
+// Whether `size` has a timed step that other processes' load makes unusable (more than
+// kBusyProbeCores busy beside the timing): estimateCost leaves it out, the plan says so.
+bool timedStepTakenUnderLoad(const RunSize& size);
 
 // Work a front end does beside the stepping, such as rendering frames: how many outputs and
 // the wall time of one, measured by the front end (core/ has no renderer).

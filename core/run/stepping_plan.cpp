@@ -123,7 +123,7 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
   }
   if (best.cost.stepTimedOnModel) {
     why += ", timed on this scene's initial state";
-  } else if (!size.timedStep_s.empty() && size.timedOtherBusyCores > kBusyProbeCores) {
+  } else if (timedStepTakenUnderLoad(size)) {
     char busy[200];
     std::snprintf(busy, sizeof busy,
                   "; the step timed on this scene's initial state is not used: other processes "
