@@ -112,6 +112,8 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
   WorkerOptions wo;
   wo.publishEverySim_s = publishEvery;
   wo.threads = threads;
+  // Threads the plan chose follow the cores others leave free; a count asked for stays.
+  wo.fitTeamToFreeCores = requestedThreads(options.threads) == 0;
   const nlohmann::json lastPublish =
       resume ? resume->run.options.value("last_publish_sim_s", nlohmann::json()) : nlohmann::json();
   if (lastPublish.is_number()) wo.resumedLastPublishSim_s = lastPublish.get<double>();
@@ -197,6 +199,13 @@ int runModel(const std::shared_ptr<const Model>& model, const RunOptions& option
   timing.wall_s = wall;
   timing.threads = threads;
   timing.stepping = steppingJson(plan, options.probe);
+  timing.stepping["team_fitted_to_free_cores"] = wo.fitTeamToFreeCores;
+  nlohmann::json stepsByThreads = nlohmann::json::object();
+  const auto& byTeam = worker.stepsByTeamSize();
+  for (std::size_t t = 1; t < byTeam.size(); ++t) {
+    if (byTeam[t] > 0) stepsByThreads[std::to_string(t)] = byTeam[t];
+  }
+  timing.stepping["steps_by_threads"] = stepsByThreads;
   timing.complete = !worker.stoppedEarly();
   if (!timing.complete) {
     timing.note = "interrupted at step " + std::to_string(state.step) + " of " +

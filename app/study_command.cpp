@@ -258,6 +258,8 @@ int runConvergence(const ConvergenceArgs& args) {
   if (!args.precision.empty()) axes.push_back(parseStudyAxis("precision=" + args.precision));
   Study study(args.scene, args.overrides, axes, args.histories);
   study.measureFrom(args.from_s);
+  // Threads the user did not ask for follow the cores other processes leave free.
+  study.fitTeamToFreeCores(requestedThreads(0) == 0);
   if (args.keepLoads) study.keepLoadsIn((fs::path(args.out) / "loads").string());
   fs::create_directories(args.out);
   std::fprintf(
@@ -301,13 +303,18 @@ int runConvergence(const ConvergenceArgs& args) {
     for (std::size_t k = 0; k < r.metrics.size(); ++k) {
       metrics += " " + study.metricNames()[k] + " " + fmt(r.metrics[k], 4);
     }
+    std::string fewer;
+    if (r.fewerThreadsShare > 0) {
+      fewer = ", " + fmt(100 * r.fewerThreadsShare, 2) +
+              " % of the steps on fewer threads (other processes busy)";
+    }
     std::fprintf(
-        stderr, "[%zu/%zu] %s%s: %zu particles, %zu bonds, %ld steps, %s (estimated %s);%s\n",
+        stderr, "[%zu/%zu] %s%s: %zu particles, %zu bonds, %ld steps, %s (estimated %s%s);%s\n",
         i + 1, n, r.variant.label().c_str(),
         study.histories() > 1 ? (" history " + std::to_string(i % study.histories())).c_str() : "",
         r.particles, r.bonds, r.steps, formatDuration(r.wall_s).c_str(),
         formatDuration(estimated[i / static_cast<std::size_t>(study.histories())]).c_str(),
-        metrics.c_str());
+        fewer.c_str(), metrics.c_str());
   });
   const fs::path csv = fs::path(args.out) / "study.csv";
   study.writeCsv(csv.string());

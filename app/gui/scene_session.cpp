@@ -58,6 +58,7 @@ Session::Session(Scene s, std::shared_ptr<const Model> m, const ProbeFigures& pr
   memoryEstimate_bytes = estimateRun(scene, threads).memoryBytes;
   WorkerOptions wo;
   wo.threads = threads;
+  wo.fitTeamToFreeCores = fixedThreads == 0;
   wo.startRunning = run;
   wo.stopAtEnd = false;  // the viewer pauses at the end; the user may go on
   wo.publishEveryWall_s = kPublishEvery_s;

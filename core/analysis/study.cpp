@@ -1,6 +1,8 @@
 // Study: variant expansion, in-process runs with their metrics, errors, Pareto front, CSV.
 #include "core/analysis/study.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +19,7 @@
 #include "core/physics/integrator.hpp"
 #include "core/run/load_csv.hpp"
 #include "core/run/run_summary.hpp"
+#include "core/run/team_fit.hpp"
 
 namespace propice {
 
@@ -189,7 +192,8 @@ std::vector<std::string> studyMetricNames(StudyKind kind) {
 }
 
 FinishedRun runToEnd(const Scene& scene,
-                     const std::function<bool(const Model&, const State&)>& observe) {
+                     const std::function<bool(const Model&, const State&)>& observe,
+                     bool fitTeamToFreeCores) {
   FinishedRun run;
   const auto setupStart = std::chrono::steady_clock::now();
   run.model = buildModel(scene);
@@ -197,16 +201,21 @@ FinishedRun runToEnd(const Scene& scene,
   run.setup_s = seconds(setupStart);
   const auto start = std::chrono::steady_clock::now();
   const Model& model = *run.model;
+  const int planned = omp_get_max_threads();
+  SteppingTeam team(planned, fitTeamToFreeCores);
   while (static_cast<long>(run.state.step) < model.time.steps) {
     step(model, run.state);
+    team.afterStep();
     if (observe && !observe(model, run.state)) break;
   }
   run.wall_s = seconds(start);
+  omp_set_num_threads(planned);  // the next run starts from the plan again
+  run.stepsByThreads = team.stepsBySize();
   return run;
 }
 
 VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath,
-                              double metricsFrom_s) {
+                              double metricsFrom_s, bool fitTeamToFreeCores) {
   VariantResult r;
   // Bar pulse: timed between a quarter of the window and its end, the window closing before
   // the pulse (two widths of it) reaches the bar's +x end.
@@ -219,21 +228,24 @@ VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::str
     if (scene.time.duration) t2 = std::min(t2, *scene.time.duration);
     t1 = 0.25 * t2;
   }
-  const FinishedRun run = runToEnd(scene, [&](const Model& model, const State& state) {
-    if (kind != StudyKind::BarWave) return true;
-    const double from = scene.pulse.center + 0.5 * scene.pulse.width;
-    if (!have1 && state.time >= t1) {
-      t1 = state.time;
-      x1 = pulsePeakX(model, state, from);
-      have1 = true;
-    }
-    if (!have2 && state.time >= t2) {
-      t2 = state.time;
-      x2 = pulsePeakX(model, state, from);
-      have2 = true;
-    }
-    return true;
-  });
+  const FinishedRun run = runToEnd(
+      scene,
+      [&](const Model& model, const State& state) {
+        if (kind != StudyKind::BarWave) return true;
+        const double from = scene.pulse.center + 0.5 * scene.pulse.width;
+        if (!have1 && state.time >= t1) {
+          t1 = state.time;
+          x1 = pulsePeakX(model, state, from);
+          have1 = true;
+        }
+        if (!have2 && state.time >= t2) {
+          t2 = state.time;
+          x2 = pulsePeakX(model, state, from);
+          have2 = true;
+        }
+        return true;
+      },
+      fitTeamToFreeCores);
   const Model& model = *run.model;
   const State& state = run.state;
   if (!loadsPath.empty()) {
@@ -249,6 +261,12 @@ VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::str
   r.setup_s = run.setup_s;
   r.wall_s = run.wall_s;
   r.bondUpdates = static_cast<double>(r.bonds) * static_cast<double>(r.steps);
+  std::uint64_t fewer = 0, all = 0;
+  for (std::size_t t = 1; t < run.stepsByThreads.size(); ++t) {
+    all += run.stepsByThreads[t];
+    if (t + 1 < run.stepsByThreads.size()) fewer += run.stepsByThreads[t];
+  }
+  r.fewerThreadsShare = all > 0 ? static_cast<double>(fewer) / static_cast<double>(all) : 0;
   switch (kind) {
     case StudyKind::Milling: {
       const nlohmann::json loads = loadStatistics(state, 0, metricsFrom_s);
@@ -434,7 +452,7 @@ void Study::run(const Progress& progress) {
     std::vector<std::string> overrides = baseOverrides_;
     for (const std::string& o : variants_[i].overrides()) overrides.push_back(o);
     VariantResult pooled;
-    double setup = 0, wall = 0;
+    double setup = 0, wall = 0, fewer = 0;
     for (int h = 0; h < histories_; ++h) {
       VariantResult r;
       try {
@@ -446,7 +464,7 @@ void Study::run(const Progress& progress) {
                    ("v" + std::to_string(i) + "_h" + std::to_string(h) + ".csv"))
                       .string();
         }
-        r = runStudyVariant(scene, kind_, loads, metricsFrom_s_);
+        r = runStudyVariant(scene, kind_, loads, metricsFrom_s_, fitTeam_);
       } catch (const InputError& e) {
         r.failure = e.what();
       }
@@ -459,6 +477,7 @@ void Study::run(const Progress& progress) {
       }
       setup += r.setup_s / histories_;
       wall += r.wall_s / histories_;
+      fewer += r.fewerThreadsShare / histories_;
       if (h == 0) {
         pooled = std::move(r);  // sizes, dx and dt are those of every history
         pooled.historyMetrics = {pooled.metrics};
@@ -469,6 +488,7 @@ void Study::run(const Progress& progress) {
     if (pooled.failure.empty()) {
       pooled.setup_s = setup;
       pooled.wall_s = wall;
+      pooled.fewerThreadsShare = fewer;
       poolHistories(pooled);
     }
     results_.push_back(std::move(pooled));
@@ -480,7 +500,8 @@ void Study::writeCsv(const std::string& path) const {
   std::ofstream out = openCsvFile(path);
   out << "variant";
   for (const StudyAxis& a : axes_) out << "," << a.key;
-  out << ",particles,bonds,steps,dx_m,horizon_factor,dt_s,setup_s,wall_s,bond_updates";
+  out << ",particles,bonds,steps,dx_m,horizon_factor,dt_s,setup_s,wall_s,bond_updates,"
+         "fewer_threads_share";
   for (const std::string& m : metricNames_) out << "," << m;
   for (const std::string& m : metricNames_) out << ",err_" << m;
   out << ",histories";
@@ -492,7 +513,7 @@ void Study::writeCsv(const std::string& path) const {
     for (const std::string& value : r.variant.axisValues) out << "," << csvField(value);
     out << "," << r.particles << "," << r.bonds << "," << r.steps << "," << r.dx_m << ","
         << r.horizonFactor << "," << r.dt_s << "," << r.setup_s << "," << r.wall_s << ","
-        << r.bondUpdates;
+        << r.bondUpdates << "," << r.fewerThreadsShare;
     for (std::size_t k = 0; k < metricNames_.size(); ++k) {
       out << ",";
       if (k < r.metrics.size()) out << r.metrics[k];

@@ -62,6 +62,9 @@ struct VariantResult {
   double setup_s = 0;  // lattice, bonds and bodies [s]
   double wall_s = 0;   // stepping only [s]
   double bondUpdates = 0;
+  // The share of the steps taken with fewer threads than planned, the team fitted to the
+  // cores other processes left free (SteppingTeam, core/run/team_fit.hpp); 0 when not fitted.
+  double fewerThreadsShare = 0;
   std::vector<double> metrics;  // studyMetricNames(kind) order; the mean over the histories
   std::vector<double> errors;   // relative error of each metric against the reference
   // Histories (Study's `histories` > 1): each history's metrics; `spreads` is the standard
@@ -81,7 +84,7 @@ struct VariantResult {
 // Milling metrics are taken over t >= `metricsFrom_s` (e.g. the second revolution, where the
 // cut is steady).
 VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath = "",
-                              double metricsFrom_s = 0);
+                              double metricsFrom_s = 0, bool fitTeamToFreeCores = false);
 
 // Fracture is a threshold process: a change of round-off size (summation order, precision, a
 // modulus 1e-6 higher) gives another, equally valid fracture history with other loads once
@@ -127,6 +130,9 @@ class Study {
   // `option` unless 0 <= from_s < the base scene's time.duration.
   void measureFrom(double from_s, const std::string& option = "--from");
   double metricsFrom() const { return metricsFrom_s_; }
+  // Let each run's team follow the cores other processes leave free (for threads the user did
+  // not ask for; VariantResult::fewerThreadsShare says how much it did).
+  void fitTeamToFreeCores(bool on) { fitTeam_ = on; }
   const std::vector<std::string>& metricNames() const { return metricNames_; }
   // Reference values known in closed form (bar pulse: sqrt(E / rho)); NaN where none.
   std::vector<double> analyticalReference() const;
@@ -154,6 +160,7 @@ class Study {
   int histories_ = 1;
   std::string loadsDir_;
   double metricsFrom_s_ = 0;
+  bool fitTeam_ = false;
   Scene base_;
   StudyKind kind_ = StudyKind::Generic;
   std::vector<std::string> metricNames_;
@@ -167,10 +174,13 @@ struct FinishedRun {
   State state;
   double setup_s = 0;
   double wall_s = 0;
+  std::vector<std::uint64_t> stepsByThreads;  // SteppingTeam::stepsBySize
 };
-// Builds the scene and steps it to model.time.steps. `observe` (optional) is called after
-// every step and may end the run early by returning false.
+// Builds the scene and steps it to model.time.steps on the calling thread's OpenMP threads,
+// with `fitTeamToFreeCores` fewer while other processes keep cores busy (SteppingTeam).
+// `observe` (optional) is called after every step and may end the run early by returning false.
 FinishedRun runToEnd(const Scene& scene,
-                     const std::function<bool(const Model&, const State&)>& observe = {});
+                     const std::function<bool(const Model&, const State&)>& observe = {},
+                     bool fitTeamToFreeCores = false);
 
 }  // namespace propice

@@ -7,8 +7,6 @@
 #include "core/run/machine_probe.hpp"
 
 #include <omp.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,9 +16,9 @@
 #include <fstream>
 #include <functional>
 #include <random>
-#include <sstream>
 #include <thread>
 
+#include "core/base/other_load.hpp"
 #include "core/base/thread_team.hpp"
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
@@ -105,44 +103,6 @@ double medianCall_s(const std::function<void()>& f) {
   std::nth_element(batches.begin(), batches.begin() + 2, batches.end());
   return batches[2];
 }
-
-// The busy time of all cores since boot (/proc/stat's first line: user, nice, system, irq,
-// softirq and steal jiffies) in seconds; < 0 where there is no /proc/stat.
-double machineBusy_s() {
-  std::ifstream in("/proc/stat");
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("cpu ", 0) != 0) return -1;
-  std::istringstream fields(line.substr(4));
-  double user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0, steal = 0;
-  if (!(fields >> user >> nice >> system >> idle >> iowait >> irq >> softirq >> steal)) return -1;
-  const long tick = sysconf(_SC_CLK_TCK);
-  return tick > 0 ? (user + nice + system + irq + softirq + steal) / static_cast<double>(tick) : -1;
-}
-
-// This process's CPU time, all threads, in seconds.
-double ownCpu_s() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
-  return seconds(u.ru_utime) + seconds(u.ru_stime);
-}
-
-// Other processes' use of the cores from its construction on: the busy time of all cores
-// minus this process's CPU time, over the wall time between.
-class OtherLoadMeter {
- public:
-  OtherLoadMeter() : start_(Clock::now()), busy_(machineBusy_s()), own_(ownCpu_s()) {}
-  // The mean busy cores of other processes so far; < 0 where /proc/stat cannot be read.
-  double otherBusyCores() const {
-    const double busy = machineBusy_s(), elapsed = secondsSince(start_);
-    if (busy_ < 0 || busy < 0 || !(elapsed > 0)) return -1;
-    return std::max(0.0, ((busy - busy_) - (ownCpu_s() - own_)) / elapsed);
-  }
-
- private:
-  Clock::time_point start_;
-  double busy_, own_;
-};
 
 struct Timed {
   double particles = 0, bonds = 0;

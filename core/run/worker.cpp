@@ -1,12 +1,11 @@
 // The worker thread's loop: commands, steps, snapshots, pacing.
 #include "core/run/worker.hpp"
 
-#include <omp.h>
-
 #include <chrono>
 #include <cmath>
 
 #include "core/run/snapshot_builder.hpp"
+#include "core/run/team_fit.hpp"
 
 namespace propice {
 
@@ -115,7 +114,7 @@ void SimulationWorker::publish(const RunStats& stats) {
 }
 
 void SimulationWorker::loop() {
-  omp_set_num_threads(threads_);
+  SteppingTeam team(threads_, options_.fitTeamToFreeCores);
   auto simDue = [&] {
     return options_.publishEverySim_s > 0 &&
            state_.time - lastPublishSim_ >= options_.publishEverySim_s * (1 - 1e-9);
@@ -166,6 +165,7 @@ void SimulationWorker::loop() {
     if (pendingSteps_ > 0) --pendingSteps_;
     stepsDone_ = state_.step;
     ++rateSteps;
+    team.afterStep();
     const double rateWindow = secondsSince(rateStart);
     if (rateWindow > 0.5) {
       stepsPerSecond_ = rateSteps / rateWindow;
@@ -187,6 +187,7 @@ void SimulationWorker::loop() {
       lastPublishWall = Clock::now();
     }
   }
+  stepsByTeamSize_ = team.stepsBySize();
   // The last state is always shown (the batch tool's final frame).
   if (state_.step != lastPublishedStep_) publish({});
   runVisits();

@@ -33,6 +33,10 @@ struct WorkerOptions {
   double publishEveryWall_s = 0;  // and/or when this much wall time has passed
   double speedLimit = 0;          // simulated seconds per wall second, 0 = unlimited
   int threads = 0;                // OpenMP threads for stepping; 0: steppingThreads' choice
+  // Fit the team to the cores other processes leave free while stepping (core/run/team_fit.hpp):
+  // fewer threads than `threads` while others keep a core busy. For a plan's choice of threads,
+  // not for a count the user asked for.
+  bool fitTeamToFreeCores = false;
   // A run resumed from a checkpoint: the simulated time of the last snapshot published before
   // it (lastPublishSim()). The worker then publishes the first state only if it is due, as
   // the run that wrote the checkpoint would have; NaN: a run from its start.
@@ -78,6 +82,9 @@ class SimulationWorker {
   double lastPublishSim() const { return lastPublishSim_; }
   // The OpenMP threads the worker steps with (set in its own thread: ICVs are per thread).
   int threads() const { return threads_; }
+  // Steps taken at each team size (index: threads; read after join()). With
+  // WorkerOptions::fitTeamToFreeCores the team may have stepped with fewer than threads().
+  const std::vector<std::uint64_t>& stepsByTeamSize() const { return stepsByTeamSize_; }
   // The live state; read it only before start() or after join() (the thread owns it while
   // running).
   const State& finalState() const { return state_; }
@@ -96,6 +103,7 @@ class SimulationWorker {
   State state_;
   std::thread thread_;
   int threads_ = 1;
+  std::vector<std::uint64_t> stepsByTeamSize_;
   std::mutex commandMutex_;
   std::vector<Command> commands_;
   std::vector<std::packaged_task<void(const Model&, const State&, double)>> visits_;
