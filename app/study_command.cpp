@@ -293,12 +293,23 @@ int runConvergence(const ConvergenceArgs& args) {
                "variants' steps timed on their initial state%s)\n",
                formatDuration(estimatedTotal).c_str(), timedVariants, study.variants().size(),
                load.c_str());
+  // One estimate a run (each variant's, once a history), for the time left after each run.
+  std::vector<double> estimatedRuns;
+  for (double e : estimated) estimatedRuns.insert(estimatedRuns.end(), study.histories(), e);
+  double measuredSoFar = 0;
   study.run([&](std::size_t i, std::size_t n, const VariantResult& r) {
     if (!r.failure.empty()) {
       std::fprintf(stderr, "[%zu/%zu] %s: failed: %s\n", i + 1, n, r.variant.label().c_str(),
                    r.failure.c_str());
+      // The variant's runs have no times to compare (its later histories are not run).
+      const auto histories = static_cast<std::size_t>(study.histories());
+      const std::size_t first = i / histories * histories;
+      for (std::size_t k = first; k < first + histories && k < estimatedRuns.size(); ++k) {
+        estimatedRuns[k] = 0;
+      }
       return;
     }
+    measuredSoFar += r.wall_s;
     std::string metrics;
     for (std::size_t k = 0; k < r.metrics.size(); ++k) {
       metrics += " " + study.metricNames()[k] + " " + fmt(r.metrics[k], 4);
@@ -315,6 +326,12 @@ int runConvergence(const ConvergenceArgs& args) {
         r.particles, r.bonds, r.steps, formatDuration(r.wall_s).c_str(),
         formatDuration(estimated[i / static_cast<std::size_t>(study.histories())]).c_str(),
         fewer.c_str(), metrics.c_str());
+    if (i + 1 < n) {
+      std::fprintf(stderr,
+                   "  about %s left (the remaining runs' estimates scaled as the runs so "
+                   "far came out against theirs)\n",
+                   formatDuration(remainingStudyTime(estimatedRuns, i + 1, measuredSoFar)).c_str());
+    }
   });
   const fs::path csv = fs::path(args.out) / "study.csv";
   study.writeCsv(csv.string());

@@ -216,3 +216,14 @@ TEST(Study, MetricsFromATimeAreThoseOfTheLaterPart) {
   EXPECT_NE(later.results()[0].metrics[2], whole.results()[0].metrics[2]);
   fs::remove_all(dir);
 }
+
+// The time left after some runs: the remaining estimates scaled as the runs made came out.
+TEST(Study, RemainingTimeScalesTheEstimatesAsTheRunsSoFarCameOut) {
+  const std::vector<double> estimated = {10, 20, 30, 40};
+  EXPECT_DOUBLE_EQ(remainingStudyTime(estimated, 0, 0), 100);  // nothing run: as estimated
+  EXPECT_DOUBLE_EQ(remainingStudyTime(estimated, 1, 15), 1.5 * 90);
+  EXPECT_DOUBLE_EQ(remainingStudyTime(estimated, 2, 15), 0.5 * 70);
+  EXPECT_DOUBLE_EQ(remainingStudyTime(estimated, 4, 120), 0);
+  // Runs without an estimate (failed, or none could be made) scale nothing.
+  EXPECT_DOUBLE_EQ(remainingStudyTime({0, 20}, 1, 0), 20);
+}

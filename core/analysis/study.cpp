@@ -191,6 +191,17 @@ std::vector<std::string> studyMetricNames(StudyKind kind) {
   return {"energy_J", "broken_fraction"};
 }
 
+double remainingStudyTime(const std::vector<double>& estimated_s, std::size_t runsDone,
+                          double measuredSoFar_s) {
+  double before = 0, after = 0;
+  for (std::size_t k = 0; k < estimated_s.size(); ++k) {
+    (k < runsDone ? before : after) += estimated_s[k];
+  }
+  const double scale =
+      runsDone > 0 && before > 0 && measuredSoFar_s > 0 ? measuredSoFar_s / before : 1;
+  return after * scale;
+}
+
 FinishedRun runToEnd(const Scene& scene,
                      const std::function<bool(const Model&, const State&)>& observe,
                      bool fitTeamToFreeCores) {

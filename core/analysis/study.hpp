@@ -86,6 +86,15 @@ struct VariantResult {
 VariantResult runStudyVariant(const Scene& scene, StudyKind kind, const std::string& loadsPath = "",
                               double metricsFrom_s = 0, bool fitTeamToFreeCores = false);
 
+// The stepping time left in a study: the estimates of the runs not yet made (`estimated_s`,
+// one a run, in order; the first `runsDone` made), scaled by how the runs made so far compared
+// with their estimates (measured over estimated, the sums). On a machine whose speed drifts,
+// or a milling scene whose cut costs more a step than the initial state that was timed, the
+// runs already made are the better measure of the rest. Without runs made (or estimates of
+// them), the estimates as they are.
+double remainingStudyTime(const std::vector<double>& estimated_s, std::size_t runsDone,
+                          double measuredSoFar_s);
+
 // Fracture is a threshold process: a change of round-off size (summation order, precision, a
 // modulus 1e-6 higher) gives another, equally valid fracture history with other loads once
 // bonds break. A variant is therefore judged on an ensemble: history h runs with Young's
