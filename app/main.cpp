@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   cli.fallthrough();
   int threads = 0;
   cli.add_option("--threads", threads,
-                 "OpenMP threads (default: by model size, one per 200 k bonds, up to all cores)")
+                 "OpenMP threads, kept as given (default: the machine probe's choice for the "
+                 "model, one fewer for each core other processes keep busy)")
       ->check(CLI::Range(1, 1024));
   std::string simd;
   cli.add_option("--simd", simd,
