@@ -3,8 +3,8 @@
 // A team waits at every barrier of a step for its slowest thread. On cores shared with another
 // busy process a thread is descheduled for a time slice of a few milliseconds at a time, and
 // the whole team waits it out at the next barrier: on the 2-core machine of docs/performance.md
-// two 2-thread runs side by side took 11x their time alone, where two 1-thread runs each take
-// their 1-thread time less the share of the core they lose. So while other processes keep a
+// two default-scene runs side by side at 2 threads each had done a third of their run after
+// 221 s (23.4 s alone), where at 1 thread each they took 31.8 s. So while other processes keep a
 // core busy the team steps with one thread fewer, and it grows back once they stop.
 #pragma once
 #include <cstdint>
@@ -22,8 +22,6 @@ class TeamFit {
   // (< 0: not known, the size is kept). Shrinks at once; grows only after kGrowWindows windows
   // in a row with room, so that a load that comes and goes does not resize the team each time.
   int update(double otherBusyCores);
-  int size() const { return size_; }
-  int planned() const { return planned_; }
 
   // A core another process keeps busy more than this share of the time is taken as busy.
   static constexpr double kBusyCoreShare = 0.5;
@@ -41,7 +39,6 @@ class SteppingTeam {
  public:
   SteppingTeam(int planned, bool fit);
   void afterStep();
-  int size() const { return size_; }
   // Steps taken at each team size (index: threads, 0 unused).
   const std::vector<std::uint64_t>& stepsBySize() const { return stepsBySize_; }
 
