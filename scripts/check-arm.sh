@@ -43,7 +43,8 @@ tests="$build/tests/propice_tests"
 # Every test that loops over runnableSimdTargets(), and the dispatch's own test: on each CPU
 # below they compare every target it runs with the scalar reference.
 simd="PmbFast.VectorRowPassesEqualGenericOne:LatticeStencil.KernelEqualsReferenceAndRowsToRoundOff"
-simd="$simd:Crushing.EveryKernelPathYieldsAsTheReference:Scene.SimdKeyIsCheckedAndResolved"
+simd="$simd:Crushing.EveryKernelPathYieldsAsTheReference:Softening.EveryKernelPathSoftensAsTheReference"
+simd="$simd:Scene.SimdKeyIsCheckedAndResolved"
 # The other tests of the same kernels, the scene reader and the model, once on the default
 # -cpu max (SVE2 at 512 bits). The rest of the suite (dynamics, contact, runs, studies)
 # reaches the passes only through whole runs, which take tens of minutes under emulation; it

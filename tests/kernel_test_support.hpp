@@ -1,13 +1,16 @@
 // Helpers shared by the force-kernel tests: a block that uses every branch of the kernel, a
-// random deformation, and the round-off comparison of two evaluated states.
+// random deformation, the round-off comparison of two evaluated states, and every kernel path
+// run against the reference over successive deformations.
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
+#include "core/physics/pmb_forces.hpp"
 
 namespace propice::test {
 
@@ -60,6 +63,45 @@ inline void expectSameToRoundOff(const Model& model, const State& got, const Sta
   EXPECT_EQ(got.brokenBonds, want.brokenBonds);
   EXPECT_NEAR(got.elasticEnergy, want.elasticEnergy, 1e-11 * want.elasticEnergy);
   EXPECT_NEAR(got.shortRangeEnergy, want.shortRangeEnergy, 1e-11 * want.shortRangeEnergy + 1e-300);
+}
+
+// Every kernel path against the reference from `start`: the partner-list rows and the lattice
+// stencil, each with the generic pass and the vector pass of every instruction set this CPU
+// runs, in double, over three evaluations with a deformation of `amplitude` between them (the
+// plastic sets carry over, in the stencil's own order and written back to State::plasticSet);
+// this checks the dispatch and the write-back as much as the arithmetic. Returns the
+// reference's state after the last path.
+inline State expectEveryKernelPathAsReference(const Model& model, const State& start,
+                                              double amplitude) {
+  State reference;
+  for (BondLayout layout : {BondLayout::Rows, BondLayout::Best}) {
+    for (SimdTarget pass : runnableSimdTargets()) {
+      SCOPED_TRACE(simdTargetName(pass));
+      reference = start;
+      State fast = start;
+      for (int round = 0; round < 3; ++round) {
+        computeForcesReference(model, reference);
+        computeForcesFast(model, fast, Precision::Double, pass, layout);
+        expectSameToRoundOff(model, fast, reference);
+        for (std::size_t b = 0; b < model.bonds.size(); ++b) {
+          // A bond whose softening tail ended keeps its total stretch, which may be large.
+          const double want = reference.plasticSet[b], got = fast.plasticSet[b];
+          if (std::abs(got - want) > 1e-15 + 1e-14 * std::abs(want)) {
+            ADD_FAILURE() << "bond " << b << ": plastic set " << got << ", the reference's "
+                          << want;
+            break;
+          }
+        }
+        EXPECT_NEAR(fast.ledger.crushing, reference.ledger.crushing,
+                    1e-9 * reference.ledger.crushing + 1e-300);
+        EXPECT_NEAR(fast.ledger.softening, reference.ledger.softening,
+                    1e-9 * reference.ledger.softening + 1e-300);
+        deform(model, fast, amplitude, 11 + static_cast<unsigned>(round));
+        reference.position = fast.position;
+      }
+    }
+  }
+  return reference;
 }
 
 }  // namespace propice::test

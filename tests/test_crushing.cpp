@@ -136,11 +136,7 @@ TEST(GranularContact, BoundWithRepulsionFollowsTheMediumStiffness) {
   EXPECT_EQ(stiff->heldIndex, held);
 }
 
-// Every kernel path yields as the reference: the partner-list rows and the lattice stencil,
-// each with the generic pass and the vector pass of every instruction set this CPU runs, in
-// double, over successive deformations (the plastic set carries over, in the stencil's own
-// order and written back to State::plasticSet); this checks that dispatch and the write-back
-// as much as the arithmetic.
+// Every kernel path yields as the reference (test::expectEveryKernelPathAsReference).
 TEST(Crushing, EveryKernelPathYieldsAsTheReference) {
   const auto brittle = test::modelFromToml(test::kBlock);
   // s_y = 1e-3 on this block (E about 3.6e10 Pa from its micromodulus).
@@ -152,25 +148,8 @@ TEST(Crushing, EveryKernelPathYieldsAsTheReference) {
   State start = makeInitialState(*model);
   ASSERT_EQ(start.plasticSet.size(), model->bonds.size());
   test::deform(*model, start, 2e-3, 7);
-  for (BondLayout layout : {BondLayout::Rows, BondLayout::Best}) {
-    for (SimdTarget pass : runnableSimdTargets()) {
-      SCOPED_TRACE(simdTargetName(pass));
-      State reference = start, fast = start;
-      for (int round = 0; round < 3; ++round) {
-        computeForcesReference(*model, reference);
-        computeForcesFast(*model, fast, Precision::Double, pass, layout);
-        test::expectSameToRoundOff(*model, fast, reference);
-        for (std::size_t b = 0; b < model->bonds.size(); ++b) {
-          ASSERT_NEAR(fast.plasticSet[b], reference.plasticSet[b], 1e-15) << "bond " << b;
-        }
-        EXPECT_NEAR(fast.ledger.crushing, reference.ledger.crushing,
-                    1e-9 * reference.ledger.crushing);
-        test::deform(*model, fast, 5e-4, 11 + round);
-        reference.position = fast.position;
-      }
-      EXPECT_GT(reference.ledger.crushing, 0) << "no bond yielded";
-    }
-  }
+  const State reference = test::expectEveryKernelPathAsReference(*model, start, 5e-4);
+  EXPECT_GT(reference.ledger.crushing, 0) << "no bond yielded";
   // The yield caps the compressed bonds' stretch: the same deformation stores less energy.
   State plastic = start, elastic = start;
   computeForcesReference(*model, plastic);

@@ -19,6 +19,11 @@ double pmbFractureEnergy(double criticalStretch, double bulkModulus, double hori
   return 9.0 * bulkModulus * horizon * criticalStretch * criticalStretch / 5.0;
 }
 
+double pmbSofteningRatio(double fractureEnergy, double criticalStretch, double bulkModulus,
+                         double horizon) {
+  return fractureEnergy / pmbFractureEnergy(criticalStretch, bulkModulus, horizon);
+}
+
 double pmbYieldStretch(double compressiveStrength, double youngsModulus) {
   return compressiveStrength / (kUniaxialYieldFactor * youngsModulus);
 }
@@ -46,6 +51,16 @@ PmbMaterial makeMaterial(const IceSpec& ice) {
                           ? *ice.criticalStretch
                           : pmbCriticalStretch(ice.fractureEnergy, m.bulkModulus, m.horizon);
   m.fractureEnergy = pmbFractureEnergy(m.criticalStretch, m.bulkModulus, m.horizon);
+  if (ice.softeningTail) {
+    const double ratio =
+        pmbSofteningRatio(ice.fractureEnergy, m.criticalStretch, m.bulkModulus, m.horizon);
+    // Within round-off of 1 the tail has no length: the brittle law, bit for bit.
+    constexpr double kNoTail = 1e-9;
+    // Below 1 a tail would dissipate less than none: kept for the model to refuse
+    // (core/model/model.cpp names the key); softens() is false for it.
+    if (std::abs(ratio - 1) > kNoTail) m.softeningRatio = ratio;
+    if (ratio > 1 + kNoTail) m.fractureEnergy = ice.fractureEnergy;
+  }
   m.alpha = ice.alpha;
   m.shortRangeModulus = ice.shortRangeModulus.value_or(0);
   m.yieldStretch = ice.compressiveStrength

@@ -19,7 +19,13 @@ struct PmbMaterial {
   // brittle in tension). +inf when the ice does not crush (elastic-brittle PMB).
   double yieldStretch = 0;
   bool crushes() const { return yieldStretch < 1e300; }
-  double fractureEnergy = 0;  // G0 implied by s00 [J/m^2]
+  // The softening tail in tension (IceSpec::softeningTail): s_f / s0, the stretch at which a
+  // bond's force has fallen to zero, in units of its peak stretch. 1: brittle (no tail).
+  double softeningRatio = 1;
+  bool softens() const { return softeningRatio > 1; }
+  // Crushing or softening: the bonds carry a plastic set (State::plasticSet).
+  bool hasPlasticSets() const { return crushes() || softens(); }
+  double fractureEnergy = 0;  // G0: implied by s00, or the softening tail's [J/m^2]
   // k = shortRangeModulus * dx for the short-range repulsion; 0: Silling & Askari's k.
   double shortRangeModulus = 0;  // [Pa]
 };
@@ -37,6 +43,11 @@ double pmbFractureEnergy(double criticalStretch, double bulkModulus, double hori
 // a property of the bond-based solid, not of the scene. F is measured by the uniaxial
 // compression test (tests/test_crushing.cpp, docs/milling-physics.md).
 inline constexpr double kUniaxialYieldFactor = 1.0;
+// s_f / s0 of a bond law that softens linearly from its peak at s0 to zero at s_f: the work
+// to break the bonds across a unit area is 9 kappa delta s0 s_f / 5 (the brittle G0 with
+// one s0 replaced by s_f), so s_f / s0 = G0 / (9 kappa delta s0^2 / 5).
+double pmbSofteningRatio(double fractureEnergy, double criticalStretch, double bulkModulus,
+                         double horizon);
 double pmbYieldStretch(double compressiveStrength, double youngsModulus);
 
 // Stiffness of the short-range repulsion between particles closer than their contact

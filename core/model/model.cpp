@@ -171,6 +171,14 @@ std::shared_ptr<const Model> buildModel(const Scene& scene, BondLayout layout) {
   model->bondLayout = layout;
   model->material = makeMaterial(scene.ice);
   const PmbMaterial& mat = model->material;
+  if (scene.ice.softeningTail && mat.softeningRatio < 1) {
+    const double brittle = pmbFractureEnergy(mat.criticalStretch, mat.bulkModulus, mat.horizon);
+    throw InputError(scene.sourcePath + ": ice.fracture_energy",
+                     "with bond_law = \"softening\" must be at least " + std::to_string(brittle) +
+                         " J/m^2, what the brittle bond dissipates at this critical_stretch and "
+                         "horizon (a tail cannot take less than none); got " +
+                         std::to_string(scene.ice.fractureEnergy));
+  }
   model->reference = makeLattice(scene.ice);
   if (model->reference.empty()) {
     throw InputError(scene.sourcePath + ": ice", "the block holds no particle at this dx");

@@ -56,8 +56,11 @@ struct EnergyLedger {
   double layerLoss = 0;      // taken by the absorbing layers [J]
   double granularLoss = 0;   // taken by the crushed ice's damping and friction [J]
   double crushing = 0;       // plastic work of bonds yielding in compression [J]
+  double softening = 0;      // work of bonds softening past their peak stretch (the tail) [J]
   double input() const { return bodyWork + placementWork + supportWork; }
-  double dissipated() const { return fracture + contactLoss + layerLoss + granularLoss + crushing; }
+  double dissipated() const {
+    return fracture + contactLoss + layerLoss + granularLoss + crushing + softening;
+  }
 };
 
 struct State {
@@ -69,8 +72,9 @@ struct State {
   std::vector<std::uint8_t> broken;  // per bond, 1 once broken (forever)
   std::vector<std::uint16_t> brokenCount;  // per particle, both directions
   std::vector<double> stretchLimit;        // per particle s0_i (LAMMPS alpha rule)
-  // Per bond, an ice that crushes only: the plastic set s_p <= 0, the stretch at which the
-  // bond carries no force after yielding in compression (its elastic stretch is s - s_p).
+  // Per bond, an ice that crushes or softens only: the plastic set s_p, the stretch at which
+  // the bond carries no force after yielding in compression (s_p < 0) or softening in tension
+  // (s_p > 0; core/physics/bond_tail.hpp); its elastic stretch is s - s_p.
   std::vector<double> plasticSet;
   std::size_t brokenBonds = 0;
   // Active region (scene ice.active_region): 1 once a particle has departed from the rigid

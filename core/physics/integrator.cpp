@@ -129,7 +129,7 @@ State makeInitialState(const Model& model) {
   s.broken.assign(model.bonds.size(), 0);
   s.brokenCount.assign(n, 0);
   s.stretchLimit.assign(n, model.material.criticalStretch);
-  if (model.material.crushes()) s.plasticSet.assign(model.bonds.size(), 0.0);
+  if (model.material.hasPlasticSets()) s.plasticSet.assign(model.bonds.size(), 0.0);
   if (!model.absorbHalfStepDecay.empty()) s.layerDetached.assign(n, 0);
   s.work.previousPosition = s.position;
   s.loads.reset(model.bodies, model.scene.output.loadInterval);

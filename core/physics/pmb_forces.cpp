@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/ice/cell_list.hpp"
+#include "core/physics/bond_tail.hpp"
 #include "core/physics/granular_contact.hpp"
 
 namespace propice {
@@ -57,10 +58,14 @@ Vec3 computeForcesReference(const Model& model, State& state) {
   if (searchUnbonded) cells.build(state.position, 1.35 * mat.dx);
 
   const GranularLaw granular = granularLaw(mat, model.scene.ice, model.particleMass);
-  const bool crushes = mat.crushes();
+  const bool plasticSets = mat.hasPlasticSets();
+  const TensionTail<double> tailLaw =
+      mat.softens() ? tensionTail<double>(mat.softeningRatio) : TensionTail<double>{};
+  const TensionTail<double>* tail = mat.softens() ? &tailLaw : nullptr;
   double elastic = 0, repulsion = 0, fracture = 0, granularPower = 0, plasticWork = 0;
+  double tailWork = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : elastic, repulsion, fracture, granularPower, \
-                                                        plasticWork)
+                                                        plasticWork, tailWork)
   {
     const int t = omp_get_thread_num();
     std::vector<Vec3>& f = state.work.threadForce[static_cast<std::size_t>(t)];
@@ -84,7 +89,9 @@ Vec3 computeForcesReference(const Model& model, State& state) {
           const double beta = bonds.classFactor[bonds.lengthClass[b]];
           double s = 0;
           Vec3 fb = pmbBondForce(mat, d, r0, beta, &s);
-          if (crushes) {
+          const double s0Smaller = std::min(s0i, state.stretchLimit[j]);
+          bool tailEnds = false;
+          if (plasticSets) {
             // Elastic-perfectly-plastic in compression: the elastic stretch is s - s_p and
             // never below -s_y; past it the set follows and the bond flows at its yield force.
             const double set = state.plasticSet[b];
@@ -95,6 +102,15 @@ Vec3 computeForcesReference(const Model& model, State& state) {
               plasticWork +=
                   mat.micromodulus * beta * volume2 * mat.yieldStretch * r0 * (set - newSet);
               elasticStretch = -mat.yieldStretch;
+            } else if (tail) {
+              // The softening tail in tension (bond_tail.hpp).
+              const TailStep<double> step = tensionTailStep(elasticStretch, set, s0Smaller, *tail);
+              if (step.softens) {
+                state.plasticSet[b] = step.set;
+                tailWork += mat.micromodulus * beta * volume2 * r0 * step.work;
+                elasticStretch = step.stretch;
+                tailEnds = step.ends;
+              }
             }
             const double r = d.norm();
             fb = r > 0 ? Vec3((mat.micromodulus * elasticStretch * beta * volume2 / r) * d)
@@ -105,8 +121,9 @@ Vec3 computeForcesReference(const Model& model, State& state) {
           f[j] -= fb;
           const double bondElastic = 0.5 * mat.micromodulus * s * s * r0 * beta * volume2;
           elastic += bondElastic;
-          // LAMMPS: the bond breaks after this step's force, against s0 of the last step.
-          if (s > std::min(s0i, state.stretchLimit[j])) {
+          // LAMMPS: the bond breaks after this step's force, against s0 of the last step; with
+          // a softening tail, when the tail ends.
+          if (tail ? tailEnds : s > s0Smaller) {
             state.broken[b] = 1;
             brokenNow.push_back(b);
             fracture += bondElastic;
@@ -193,6 +210,7 @@ Vec3 computeForcesReference(const Model& model, State& state) {
   state.ledger.fracture += fracture;
   state.ledger.granularLoss += granularPower * model.time.dt;
   state.ledger.crushing += plasticWork;
+  state.ledger.softening += tailWork;
 
   return heldForceSum(model, state);
 }

@@ -45,7 +45,7 @@ struct KernelFootprint {
   double bytesPerParticle = 0;
   double bytesPerBond = 0;
 };
-KernelFootprint fastKernelFootprint(Precision precision, bool rows, bool crushes = false);
+KernelFootprint fastKernelFootprint(Precision precision, bool rows, bool plasticSets = false);
 // The fast kernel's unbonded-pair list in `state` (empty before its first use), and the
 // same list put back into a state whose scratch is fresh: a checkpoint needs it, since the
 // list's order is the order its forces are summed in.

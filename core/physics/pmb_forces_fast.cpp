@@ -29,6 +29,7 @@
 
 #include "core/ice/boundary.hpp"
 #include "core/ice/lattice_stencil.hpp"
+#include "core/physics/bond_tail.hpp"
 #include "core/physics/granular_contact.hpp"
 #include "core/physics/pmb_forces.hpp"
 #include "core/physics/pmb_row_pass.hpp"
@@ -216,6 +217,7 @@ struct RowSums {
   double elastic = 0;
   double repulsion = 0;
   double plasticWork = 0;
+  double tailWork = 0;
 };
 
 template <class T>
@@ -248,7 +250,9 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
   in.nearZero = static_cast<T>(kNearZero);
   in.shortRange = shortRange;
   in.yieldStretch = static_cast<T>(mat.yieldStretch);
-  double* plasticSet = mat.crushes() ? state.plasticSet.data() : nullptr;
+  in.softens = mat.softens();
+  if (in.softens) in.tail = tensionTail<T>(mat.softeningRatio);
+  double* plasticSet = mat.hasPlasticSets() ? state.plasticSet.data() : nullptr;
   const bool vectorFits =
       in.classCount <= kClassTableSize && model.particleCount() < kRowPassVectorParticles;
   const auto pass = rowPass<T>(vectorFits ? simd : SimdTarget::Scalar);
@@ -271,6 +275,7 @@ void bondRows(const Model& model, State& state, const Buffers<T>& b, Packed4<T>*
     sums.elastic += static_cast<double>(out.elastic);
     sums.repulsion += static_cast<double>(out.repulsion);
     sums.plasticWork += static_cast<double>(out.plasticWork);
+    sums.tailWork += static_cast<double>(out.tailWork);
     if (out.anyBreaking) {
       for (std::uint32_t k = 0; k < in.count; ++k) {
         if (!out.breaking[k]) continue;
@@ -339,7 +344,7 @@ const std::uint8_t* updateActiveRegion(const Model& model, State& state, int thr
 template <class T>
 void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data& s,
                 const std::uint8_t* rowActive, SimdTarget simd, ThreadLists& lists, double& elastic,
-                double& repulsion, double& plasticWork) {
+                double& repulsion, double& plasticWork, double& tailWork) {
   Buffers<T>& b = buffersOf<T>(s);
   const PmbMaterial& mat = model.material;
   const bool shortRange = model.scene.ice.shortRange;
@@ -363,6 +368,7 @@ void rowsThread(int t, const Model& model, State& state, FastKernelScratch::Data
               simd, b.breaking[static_cast<std::size_t>(t)], lists, sums);
   elastic += sums.elastic;
   plasticWork += sums.plasticWork;
+  tailWork += sums.tailWork;
   repulsion += sums.repulsion;
 #pragma omp barrier
   // Each thread adds the lower threads' halos into its own rows, in thread order.
@@ -413,9 +419,9 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarge
   }
 
   const GranularLaw granular = granularLaw(mat, model.scene.ice, model.particleMass);
-  double elastic = 0, repulsion = 0, granularPower = 0, plasticWork = 0;
+  double elastic = 0, repulsion = 0, granularPower = 0, plasticWork = 0, tailWork = 0;
 #pragma omp parallel num_threads(s.threads) reduction(+ : elastic, repulsion, granularPower, \
-                                                          plasticWork)
+                                                          plasticWork, tailWork)
   {
     const int t = omp_get_thread_num();
     ThreadLists& lists = s.lists[static_cast<std::size_t>(t)];
@@ -423,9 +429,10 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarge
     lists.push.clear();
     if (stencil) {
       stencil->runThread(t, model, state, rowActive, simd, lists.broken, elastic, repulsion,
-                         plasticWork);
+                         plasticWork, tailWork);
     } else {
-      rowsThread<T>(t, model, state, s, rowActive, simd, lists, elastic, repulsion, plasticWork);
+      rowsThread<T>(t, model, state, s, rowActive, simd, lists, elastic, repulsion, plasticWork,
+                    tailWork);
     }
 
     if (unbonded) {
@@ -463,6 +470,7 @@ Vec3 run(const Model& model, State& state, FastKernelScratch::Data& s, SimdTarge
   state.shortRangeEnergy = repulsion;
   state.ledger.granularLoss += granularPower * model.time.dt;
   state.ledger.crushing += plasticWork;
+  state.ledger.softening += tailWork;
 
   return heldForceSum(model, state);
 }
@@ -494,7 +502,7 @@ void restoreUnbondedPairs(const Model& model, State& state, UnbondedPairs::Recor
 
 namespace {
 template <class T>
-KernelFootprint footprintIn(bool rows, bool crushes) {
+KernelFootprint footprintIn(bool rows, bool plasticSets) {
   KernelFootprint k;
   // The unbonded-pair list: float positions of its last build, the listed flags, and the
   // double copy and cell list (an index a particle) its rebuild makes.
@@ -508,16 +516,17 @@ KernelFootprint footprintIn(bool rows, bool crushes) {
     // the kernel order, and a broken bit a bond in words of StencilMask<T>.
     k.bytesPerParticle += 8 * sizeof(T) + sizeof(std::uint32_t);
     k.bytesPerBond += 1.0 / 8.0;
-    // An ice that crushes: the plastic sets in stencil order and each one's bond index.
-    if (crushes) k.bytesPerBond += sizeof(T) + sizeof(std::uint32_t);
+    // An ice that crushes or softens: the plastic sets in stencil order and each one's bond
+    // index.
+    if (plasticSets) k.bytesPerBond += sizeof(T) + sizeof(std::uint32_t);
   }
   return k;
 }
 }  // namespace
 
-KernelFootprint fastKernelFootprint(Precision precision, bool rows, bool crushes) {
-  return precision == Precision::Float ? footprintIn<float>(rows, crushes)
-                                       : footprintIn<double>(rows, crushes);
+KernelFootprint fastKernelFootprint(Precision precision, bool rows, bool plasticSets) {
+  return precision == Precision::Float ? footprintIn<float>(rows, plasticSets)
+                                       : footprintIn<double>(rows, plasticSets);
 }
 
 bool usesLatticeStencil(const Model& model, std::string* whyNot) {

@@ -16,6 +16,8 @@ void rowPassScalar(const RowInput<T>& in, RowOutput<T>& out) {
   const Packed4<T>& pi = in.position[in.i];
   const T infinity = std::numeric_limits<T>::infinity();
   T fx = 0, fy = 0, fz = 0, sMin = infinity, elastic = 0, repulsion = 0, plasticWork = 0;
+  T tailWork = 0;
+  const TensionTail<T>* tail = in.softens ? &in.tail : nullptr;
   bool anyBreaking = false;
   for (std::uint32_t k = 0; k < in.count; ++k) {
     const Packed4<T>& pj = in.position[in.partner[k]];
@@ -27,12 +29,16 @@ void rowPassScalar(const RowInput<T>& in, RowOutput<T>& out) {
         in.plasticSet
             ? scalarBond(dx, dy, dz, bondClass, in.broken[k] == 0, std::min(pi.v[3], pj.v[3]),
                          in.shortRange, in.srStiffness, in.nearZero,
-                         static_cast<T>(in.plasticSet[k]), in.yieldStretch)
+                         static_cast<T>(in.plasticSet[k]), in.yieldStretch, tail)
             : scalarBond(dx, dy, dz, bondClass, in.broken[k] == 0, std::min(pi.v[3], pj.v[3]),
                          in.shortRange, in.srStiffness, in.nearZero);
     if (in.plasticSet && bond.yielded > 0) {
       in.plasticSet[k] = static_cast<double>(bond.set);
       plasticWork += 2 * bondClass.energy * in.yieldStretch * bond.yielded;  // cbv2 s_y |xi| ds
+    }
+    if (bond.softened) {
+      in.plasticSet[k] = static_cast<double>(bond.set);
+      tailWork += 2 * bondClass.energy * bond.tailWork;
     }
     const T gx = bond.gx, gy = bond.gy, gz = bond.gz, sBond = bond.stretch;
     const bool breaks = bond.breaks;
@@ -58,6 +64,7 @@ void rowPassScalar(const RowInput<T>& in, RowOutput<T>& out) {
   out.elastic = elastic;
   out.repulsion = repulsion;
   out.plasticWork = plasticWork;
+  out.tailWork = tailWork;
   out.anyBreaking = anyBreaking;
 }
 

@@ -33,6 +33,15 @@ struct ClassConstants {
   T padding[3];
 };
 
+// The softening tail of the bond law in tension (core/physics/bond_tail.hpp), in the kernel's
+// precision.
+template <class T>
+struct TensionTail {
+  T ratio;    // k = s_f / s0 > 1
+  T inverse;  // 1 / k
+  T slope;    // k / (k - 1): the set per unit of total stretch past s0
+};
+
 // What one row pass reads. Only raw pointers and scalars: the per-ISA file must not
 // instantiate any inline library template, which the linker could then hand to other files.
 // The class constants again, one array of kClassTableSize per field (r0, 1/r0, c beta V^2,
@@ -53,10 +62,13 @@ struct RowInput {
   std::uint32_t count;              // its bonds
   T srStiffness;                    // 15 c V^2 / delta [N/m^2]
   T nearZero;                       // |r - r0| below this counts as 0 (LAMMPS NEAR_ZERO)
-  // An ice that crushes: the row's bonds' plastic sets (in double in both precisions),
-  // updated in place, and the yield stretch s_y. nullptr: elastic-brittle bonds.
+  // An ice that crushes or softens: the row's bonds' plastic sets (in double in both
+  // precisions), updated in place, the yield stretch s_y (inf: no crushing) and whether the
+  // bonds soften along `tail`. nullptr: elastic-brittle bonds.
   double* plasticSet;
   T yieldStretch;
+  bool softens;
+  TensionTail<T> tail;
   bool shortRange;
 };
 
@@ -73,6 +85,7 @@ struct RowOutput {
   T elastic;               // sum of 0.5 c |xi| beta V^2 s^2 [J]
   T repulsion;             // bonded short-range energy [J]
   T plasticWork;           // of the bonds that yielded in compression [J]
+  T tailWork;              // of the bonds that softened past their peak stretch [J]
   bool anyBreaking;        // some breaking[k] is 1
 };
 

@@ -5,12 +5,13 @@
 // partners' 4-value records lane by lane, since two bonds of a row never share a partner but
 // their records lie anywhere. The arithmetic is the generic pass's (pmb_row_pass.cpp,
 // pmb_bond_scalar.hpp), branches made masks, including the yield in compression of an ice
-// that crushes; the two agree to round-off (tests/test_vector_passes.cpp).
+// that crushes and the softening tail; the two agree to round-off (tests/test_vector_passes.cpp).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/physics/pmb_row_pass_vector.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "core/physics/bond_tail-inl.hpp"
 #include "core/physics/pmb_row_pass.hpp"
 #include "core/physics/pmb_vector_passes.hpp"
 #include "core/physics/vector_lanes-inl.hpp"
@@ -36,8 +37,11 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
   const V srStiffness = hn::Set(d, in.srStiffness);
   const V halfSrStiffness = hn::Set(d, T(0.5) * in.srStiffness);
   V fx = zero, fy = zero, fz = zero, sMin = infinity, elastic = zero, repulsion = zero;
-  V plasticWork = zero;
+  V plasticWork = zero, tailWork = zero;
   const bool plastic = in.plasticSet != nullptr;
+  const bool softens = plastic && in.softens;
+  const V tailRatio = hn::Set(d, in.tail.ratio), tailInverse = hn::Set(d, in.tail.inverse);
+  const V tailSlope = hn::Set(d, in.tail.slope);
   const V yieldStretch = hn::Set(d, plastic ? in.yieldStretch : T(0));
   const V minusYield = hn::Neg(yieldStretch);
   std::uint64_t anyBreaking = 0;
@@ -65,6 +69,7 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
     V dr = hn::Sub(r, r0);
     dr = hn::IfThenElseZero(hn::And(m, hn::Le(nearZero, hn::Abs(dr))), dr);
     V s = hn::Mul(dr, inverse);
+    auto tailEnds = hn::FirstN(d, 0);
     if (plastic) {
       // The generic pass's yield in compression (pmb_bond_scalar.hpp), on lane groups.
       T* const setLanes = lanes[4];
@@ -84,6 +89,22 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
         }
         s = hn::IfThenElse(yields, minusYield, s);
       }
+      if (softens) {
+        // The generic pass's softening tail (bond_tail.hpp); a lane that yielded in
+        // compression is far from its cap.
+        const auto step = tensionTailLanes(d, hn::AndNot(yields, intact), s, set, hn::Min(s0i, s0j),
+                                           tailRatio, tailInverse, tailSlope);
+        if (!hn::AllFalse(d, step.softens)) {
+          tailWork = hn::MulAdd(hn::Add(energy, energy), step.work, tailWork);
+          hn::Store(step.set, d, setLanes);
+          const std::uint64_t softBits = bitsFromMask(d, step.softens);
+          for (unsigned l = 0; l < n; ++l) {
+            if (softBits >> l & 1u) in.plasticSet[k + l] = static_cast<double>(setLanes[l]);
+          }
+          s = step.stretch;
+          tailEnds = step.ends;
+        }
+      }
     }
     V scale = hn::IfThenElseZero(intact, hn::Mul(cbv2, s));
     elastic = addWhere(intact, elastic, hn::Mul(energy, hn::Mul(s, s)));
@@ -91,7 +112,8 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
     sMin = hn::Min(sMin, sBond);
     // LAMMPS: the bond breaks after this step's force, against the smaller of the two
     // ends' s0 of the last step.
-    const auto breaks = hn::And(intact, hn::Or(hn::Lt(s0i, s), hn::Lt(s0j, s)));
+    const auto breaks =
+        softens ? tailEnds : hn::And(intact, hn::Or(hn::Lt(s0i, s), hn::Lt(s0j, s)));
     if (in.shortRange) {
       const V gap = hn::Sub(hn::GatherIndex(d, in.classTable + 4 * kClassTableSize, ci), r);
       const auto touching = hn::And(m, hn::Lt(zero, gap));
@@ -127,6 +149,7 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
   out.elastic = sumOfLanes(d, elastic);
   out.repulsion = sumOfLanes(d, repulsion);
   out.plasticWork = sumOfLanes(d, plasticWork);
+  out.tailWork = sumOfLanes(d, tailWork);
   out.anyBreaking = anyBreaking != 0;
 }
 

@@ -17,7 +17,8 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
   const T infinity = std::numeric_limits<T>::infinity();
   constexpr unsigned W = kStencilLanes<T>;
   using Mask = StencilMask<T>;
-  T elastic = 0, repulsion = 0, plasticWork = 0;
+  T elastic = 0, repulsion = 0, plasticWork = 0, tailWork = 0;
+  const TensionTail<T>* tail = in.softens ? &in.tail : nullptr;
   for (std::uint32_t k = 0; k < run.length; ++k) {
     const std::uint32_t i = run.start + k;
     if (in.rowActive && !in.rowActive[i]) continue;
@@ -35,12 +36,13 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
       T* const set = in.plasticSet ? in.plasticSet + word * W + k % W : nullptr;
       const ScalarBond<T> bond =
           set ? scalarBond(dx, dy, dz, bondClass, intact, s0Smaller, in.shortRange, in.srStiffness,
-                           in.nearZero, *set, in.yieldStretch)
+                           in.nearZero, *set, in.yieldStretch, tail)
               : scalarBond(dx, dy, dz, bondClass, intact, s0Smaller, in.shortRange, in.srStiffness,
                            in.nearZero);
-      if (set && bond.yielded > 0) {
+      if (set && (bond.yielded > 0 || bond.softened)) {
         *set = bond.set;
-        plasticWork += 2 * bondClass.energy * in.yieldStretch * bond.yielded;
+        if (bond.yielded > 0) plasticWork += 2 * bondClass.energy * in.yieldStretch * bond.yielded;
+        tailWork += 2 * bondClass.energy * bond.tailWork;
         out.yields[out.yieldCount++] = {word, bit};
       }
       if (bond.breaks) {
@@ -69,6 +71,7 @@ void stencilPassScalar(const StencilInput<T>& in, const StencilRun& run, Stencil
   out.elastic += elastic;
   out.repulsion += repulsion;
   out.plasticWork += plasticWork;
+  out.tailWork += tailWork;
 }
 
 }  // namespace

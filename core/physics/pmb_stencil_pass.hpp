@@ -1,7 +1,8 @@
 // One run of the stencil bond loop (core/ice/lattice_stencil.hpp): the bonds from a run of
 // particles to its neighbour runs, with the physics of the row pass
 // (core/physics/pmb_row_pass.hpp): force, stretch, the history-dependent break test against the two
-// ends' s0, the bonded short-range force, and for an ice that crushes the yield in compression.
+// ends' s0, the bonded short-range force, for an ice that crushes the yield in compression, and
+// for a bond law that softens its tail in tension.
 // Everything is in kernel order and structure-of-arrays, so a lane group of the AVX-512 version (8
 // doubles, 16 floats of consecutive particles in the run) reads its partners with one contiguous
 // load per coordinate and adds the reactions with one contiguous store, where the row pass gathers
@@ -30,11 +31,14 @@ struct StencilInput {
   const ClassConstants<T>* classes;  // per bond-length class, as the row pass
   T srStiffness;                     // 15 c V^2 / delta [N/m^2]
   T nearZero;                        // |r - r0| below this counts as 0 (LAMMPS NEAR_ZERO)
-  // An ice that crushes: the plastic sets of the run's bonds, one a lane of each mask word
-  // (word w's at w * kStencilLanes<T>), updated in place, and the yield stretch s_y.
-  // nullptr: elastic-brittle bonds.
+  // An ice that crushes or softens: the plastic sets of the run's bonds, one a lane of each
+  // mask word (word w's at w * kStencilLanes<T>), updated in place, the yield stretch s_y
+  // (inf: no crushing) and whether the bonds soften along `tail` (bond_tail.hpp). nullptr:
+  // elastic-brittle bonds.
   T* plasticSet;
   T yieldStretch;
+  bool softens;
+  TensionTail<T> tail;
   bool shortRange;
 };
 
@@ -74,6 +78,7 @@ struct StencilOutput {
   T elastic;                 // sum of 0.5 c |xi| beta V^2 s^2 [J], added to
   T repulsion;               // bonded short-range energy [J], added to
   T plasticWork;             // of the bonds that yielded in compression [J], added to
+  T tailWork;                // of the bonds that softened past their peak stretch [J], added to
 };
 
 void stencilPassGeneric(const StencilInput<double>& in, const StencilRun& run,

@@ -4,8 +4,8 @@
 // each walks the run's tasks. A task's partners are the same lanes shifted by its delta, so
 // positions, s0 and the partners' accumulators move with contiguous loads and masked stores.
 // The arithmetic is the generic pass's (pmb_stencil_pass.cpp), the yield in compression of an
-// ice that crushes included, with 1/r from vector_lanes-inl.hpp; the two agree to round-off
-// (tests/test_vector_passes.cpp).
+// ice that crushes and the softening tail included, with 1/r from vector_lanes-inl.hpp; the two
+// agree to round-off (tests/test_vector_passes.cpp).
 //
 // Masked-off lanes may address up to one lane group before or after a buffer: targets
 // without masked loads (SSE4, NEON) read them whole (vector_lanes-inl.hpp maskedLoad), so
@@ -19,6 +19,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "core/physics/bond_tail-inl.hpp"
 #include "core/physics/pmb_stencil_pass.hpp"
 #include "core/physics/pmb_vector_passes.hpp"
 #include "core/physics/vector_lanes-inl.hpp"
@@ -56,8 +57,11 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
   const V nearZero = hn::Set(d, in.nearZero);
   const V srStiffness = hn::Set(d, in.srStiffness);
   const V halfSrStiffness = hn::Set(d, T(0.5) * in.srStiffness);
-  V elastic = zero, repulsion = zero, plasticWork = zero;
+  V elastic = zero, repulsion = zero, plasticWork = zero, tailWork = zero;
   T* const sets = in.plasticSet;
+  const bool softens = sets && in.softens;
+  const V tailRatio = hn::Set(d, in.tail.ratio), tailInverse = hn::Set(d, in.tail.inverse);
+  const V tailSlope = hn::Set(d, in.tail.slope);
   const V yieldStretch = hn::Set(d, sets ? in.yieldStretch : T(0));
   const V minusYield = hn::Neg(yieldStretch);
   StencilBreak* const yieldList = out.yields;
@@ -124,6 +128,7 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         }
         V s = hn::Mul(dr, hn::Set(d, bondClass.inverse));
         const V energy = hn::Set(d, bondClass.energy);
+        auto tailEnds = hn::FirstN(d, 0);
         if (sets) {
           // The generic pass's yield in compression (pmb_bond_scalar.hpp), on lane groups.
           const std::uint32_t word = static_cast<std::uint32_t>(&groupFlags[t] - brokenFlags);
@@ -142,6 +147,21 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
             yieldList[yieldCount++] = {word,
                                        static_cast<std::uint32_t>(bitsFromMask(d, yields) << c)};
           }
+          if (softens) {
+            // The generic pass's softening tail (bond_tail.hpp); a lane that yielded in
+            // compression is far from its cap.
+            const auto step =
+                tensionTailLanes(d, hn::AndNot(yields, intact), s, set, hn::Min(s0i, s0j),
+                                 tailRatio, tailInverse, tailSlope);
+            if (!hn::AllFalse(d, step.softens)) {
+              tailWork = hn::MulAdd(hn::Add(energy, energy), step.work, tailWork);
+              hn::BlendedStore(step.set, step.softens, d, setLanes);
+              s = step.stretch;
+              tailEnds = step.ends;
+              yieldList[yieldCount++] = {
+                  word, static_cast<std::uint32_t>(bitsFromMask(d, step.softens) << c)};
+            }
+          }
         }
         V scale = hn::IfThenElseZero(intact, hn::Mul(hn::Set(d, bondClass.cbv2), s));
         elastic = addWhere(intact, elastic, hn::Mul(energy, hn::Mul(s, s)));
@@ -149,7 +169,8 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
         sMin = hn::Min(sMin, sBond);
         // LAMMPS: the bond breaks after this step's force, against the smaller of the two
         // ends' s0 of the last step.
-        const auto breaks = hn::And(intact, hn::Or(hn::Lt(s0i, s), hn::Lt(s0j, s)));
+        const auto breaks =
+            softens ? tailEnds : hn::And(intact, hn::Or(hn::Lt(s0i, s), hn::Lt(s0j, s)));
         if (shortRange) {
           // Bonded pairs closer than the contact distance (0.9 |xi| at most) are rare: a
           // branch skips the repulsion's arithmetic for the groups that have none.
@@ -191,6 +212,7 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
   out.elastic += sumOfLanes(d, elastic);
   out.repulsion += sumOfLanes(d, repulsion);
   out.plasticWork += sumOfLanes(d, plasticWork);
+  out.tailWork += sumOfLanes(d, tailWork);
   out.breakCount = breakCount;
   out.yieldCount = yieldCount;
 }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/physics/bond_tail.hpp"
 #include "core/physics/pmb_stencil_pass.hpp"
 
 namespace propice {
@@ -121,7 +122,7 @@ std::unique_ptr<StencilBondLoop<T>> StencilBondLoop<T>::create(
   s.flagBase_.back() = static_cast<std::uint32_t>(words);
   s.flags_.assign(words, 0);
   s.breaks_.assign(static_cast<std::size_t>(threads), std::vector<StencilBreak>(longest));
-  if (model.material.crushes()) {
+  if (model.material.hasPlasticSets()) {
     s.sets_.assign(words * W, T(0));
     s.slotBond_.assign(words * W, kNoBond);
     for (std::uint32_t r = 0; r < runs.size(); ++r) {
@@ -194,7 +195,8 @@ template <class T>
 void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
                                    const std::uint8_t* rowActive, SimdTarget simd,
                                    std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
-                                   double& elastic, double& repulsion, double& plasticWork) {
+                                   double& elastic, double& repulsion, double& plasticWork,
+                                   double& tailWork) {
   const auto t = static_cast<std::size_t>(thread);
   const std::uint32_t* order = stencil_.order.data();
   const std::uint32_t firstChunk = chunkBegin_[t], lastChunk = chunkBegin_[t + 1];
@@ -223,7 +225,9 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
   in.nearZero = static_cast<T>(2.2204e-16);  // LAMMPS NEAR_ZERO
   in.shortRange = model.scene.ice.shortRange;
   in.yieldStretch = static_cast<T>(mat.yieldStretch);
-  const bool crushes = !sets_.empty();
+  in.softens = mat.softens();
+  if (in.softens) in.tail = tensionTail<T>(mat.softeningRatio);
+  const bool plastic = !sets_.empty();
   constexpr unsigned W = kStencilLanes<T>;
   const auto pass = passOf<T>(simd);
   for (std::size_t c = nextChunk_.fetch_add(1, std::memory_order_relaxed); c < chunks_.size();
@@ -242,12 +246,12 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
     out.sMin = acc.sMin.data();
     out.base = acc.base;
     out.breaks = breaks_[t].data();
-    out.yields = crushes ? yields_[t].data() : nullptr;
+    out.yields = plastic ? yields_[t].data() : nullptr;
     for (std::uint32_t r = chunk.runBegin; r < chunk.runEnd; ++r) {
       out.broken = flags_.data() + flagBase_[r];
       out.breakCount = 0;
       out.yieldCount = 0;
-      in.plasticSet = crushes ? sets_.data() + std::size_t{flagBase_[r]} * W : nullptr;
+      in.plasticSet = plastic ? sets_.data() + std::size_t{flagBase_[r]} * W : nullptr;
       pass(in, stencil_.runs[r], out);
       // Distinct bonds in every chunk: the record is written without a lock.
       for (std::uint32_t e = 0; e < out.yieldCount; ++e) {
@@ -268,6 +272,7 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
     chunk.elastic = static_cast<double>(out.elastic);
     chunk.repulsion = static_cast<double>(out.repulsion);
     chunk.plasticWork = static_cast<double>(out.plasticWork);
+    chunk.tailWork = static_cast<double>(out.tailWork);
   }
 #pragma omp barrier
   // The sums and the broken bonds in chunk order, on one thread.
@@ -276,6 +281,7 @@ void StencilBondLoop<T>::runThread(int thread, const Model& model, State& state,
       elastic += chunk.elastic;
       repulsion += chunk.repulsion;
       plasticWork += chunk.plasticWork;
+      tailWork += chunk.tailWork;
       broken.insert(broken.end(), chunk.broken.begin(), chunk.broken.end());
     }
   }

@@ -9,8 +9,8 @@
 // The stencil keeps its own per-bond broken flags, in stencil bond order. State::broken
 // stays the record: bonds that break are written back to it, and the flags are rebuilt from
 // it whenever State::brokenBonds shows that something else changed it. For an ice that
-// crushes it keeps the bonds' plastic sets the same way: State::plasticSet is the record, read
-// once when the loop is made and written back for every bond that yields.
+// crushes or softens it keeps the bonds' plastic sets the same way: State::plasticSet is the
+// record, read once when the loop is made and written back for every bond whose set moves.
 #pragma once
 #include <algorithm>
 #include <atomic>
@@ -45,7 +45,7 @@ class StencilBondLoop {
   // energies and appends the bonds that broke to `broken` as model particle pairs.
   void runThread(int thread, const Model& model, State& state, const std::uint8_t* rowActive,
                  SimdTarget simd, std::vector<std::pair<std::uint32_t, std::uint32_t>>& broken,
-                 double& elastic, double& repulsion, double& plasticWork);
+                 double& elastic, double& repulsion, double& plasticWork, double& tailWork);
 
   // Serial, after the bookkeeping of State::brokenCount and brokenBonds: marks this step's
   // broken bonds in State::broken.
@@ -76,7 +76,7 @@ class StencilBondLoop {
   struct Chunk {
     std::uint32_t runBegin = 0, runEnd = 0, indexEnd = 0;
     Accumulators acc;
-    double elastic = 0, repulsion = 0, plasticWork = 0;
+    double elastic = 0, repulsion = 0, plasticWork = 0, tailWork = 0;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;
   };
   // A few chunks a thread let the threads even out their speeds, each at least this many

@@ -229,7 +229,7 @@ void readState(Reader& r, const Model& model, State& s, const std::string& path)
   expectSize(s.stretchLimit, n, "stretch limits", path);
   expectSize(s.work.previousPosition, n, "previous positions", path);
   expectSize(s.broken, bonds, "broken flags", path);
-  expectSize(s.plasticSet, model.material.crushes() ? bonds : 0, "plastic sets", path);
+  expectSize(s.plasticSet, model.material.hasPlasticSets() ? bonds : 0, "plastic sets", path);
   if (!pairs.at.empty()) {
     expectSize(pairs.at, n, "unbonded-pair positions", path);
     expectSize(pairs.listed, n, "unbonded-pair flags", path);

@@ -104,7 +104,7 @@ void bytesOfRun(const Scene& scene, const PmbMaterial& mat, RunEstimate& e) {
   double perBond = elementBytes<decltype(BondList::partner)>() +
                    elementBytes<decltype(BondList::lengthClass)>() +
                    elementBytes<decltype(State::broken)>();
-  if (mat.crushes()) perBond += elementBytes<decltype(State::plasticSet)>();
+  if (mat.hasPlasticSets()) perBond += elementBytes<decltype(State::plasticSet)>();
   // The Snapshots in flight to the viewer or exporters: the one being drawn and the one
   // being made (core/run/snapshot.hpp; before culling, which only trims them).
   perParticle +=
@@ -112,7 +112,7 @@ void bytesOfRun(const Scene& scene, const PmbMaterial& mat, RunEstimate& e) {
            elementBytes<decltype(Snapshot::damage)>() + elementBytes<decltype(Snapshot::speed)>() +
            elementBytes<decltype(Snapshot::detached)>());
   // The stencil walks the bonds of a lattice block (the estimate assumes it does).
-  const KernelFootprint kernel = fastKernelFootprint(scene.precision, false, mat.crushes());
+  const KernelFootprint kernel = fastKernelFootprint(scene.precision, false, mat.hasPlasticSets());
   e.bytesPerParticle = perParticle + kernel.bytesPerParticle;
   e.bytesPerBond = perBond + kernel.bytesPerBond;
 }

@@ -78,9 +78,13 @@ nlohmann::json energyBalanceJson(const Model& model, const State& state) {
   j["gained"]["stored_now"] = {
       {"kinetic", now.kinetic}, {"elastic", now.elastic}, {"short_range", now.shortRange}};
   j["gained"]["stored_at_start"] = state.initialStoredEnergy;
-  j["dissipated"] = {{"fracture", l.fracture},          {"contact", l.contactLoss},
-                     {"absorbing_layers", l.layerLoss}, {"crushed_ice", l.granularLoss},
-                     {"crushing", l.crushing},          {"total", b.dissipated}};
+  j["dissipated"] = {{"fracture", l.fracture},
+                     {"contact", l.contactLoss},
+                     {"absorbing_layers", l.layerLoss},
+                     {"crushed_ice", l.granularLoss},
+                     {"crushing", l.crushing},
+                     {"softening", l.softening},
+                     {"total", b.dissipated}};
   j["residual"] = b.input - b.gained - b.dissipated;
   j["relative_residual"] = b.relativeResidual;
   return j;
@@ -157,6 +161,9 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
   j["micromodulus_N_per_m6"] = model.material.micromodulus;
   j["critical_stretch"] = model.material.criticalStretch;
   j["fracture_energy_J_per_m2"] = model.material.fractureEnergy;
+  // The bond law in tension: brittle, or a softening tail to s_f = ratio x s0.
+  j["bond_law"] = model.material.softens() ? "softening" : "brittle";
+  j["softening_ratio"] = model.material.softens() ? model.material.softeningRatio : 1.0;
   j["bulk_modulus_Pa"] = model.material.bulkModulus;
   // k / dx: how stiff the short-range repulsion makes a medium of grains dx apart (Silling's
   // k falls as m^-5 at a fixed horizon; ice.short_range_modulus fixes it).

@@ -128,6 +128,12 @@ IceSpec readIce(TableReader r) {
                      "give fracture_energy [J/m^2] or critical_stretch [-]");
   }
   ice.fractureEnergy = g0.value_or(0);
+  ice.softeningTail = r.string("bond_law", "brittle", {"brittle", "softening"}) == "softening";
+  if (ice.softeningTail && !(ice.criticalStretch && g0)) {
+    throw InputError(r.where("bond_law"),
+                     "\"softening\" needs both critical_stretch (the peak stretch, the ice's "
+                     "tensile strength over E) and fracture_energy (the tail's area) [J/m^2]");
+  }
   ice.alpha = r.number("alpha", 0, 0, 10);
   ice.compressiveStrength = r.optionalNumber("compressive_strength", 0, 1e12, true);
   ice.crushedDampingRatio = r.number("crushed_damping_ratio", 0, 0, 1);

@@ -53,6 +53,12 @@ struct IceSpec {
   std::optional<double> criticalStretch;  // s00 [-]
   std::optional<double> micromodulus;     // c [N/m^6]; overrides the E-derived value
   double alpha = 0;                       // s0 = s00 - alpha * s_min [-]
+  // The bond law in tension. Brittle: the force drops to zero at s0 (Silling & Askari's PMB;
+  // G0 and s0 tie each other through the horizon). Softening: the force falls linearly from
+  // its peak at s0 = criticalStretch to zero at s_f, chosen so that the work to break the
+  // bonds across a unit area is fractureEnergy (docs/milling-physics.md, "A bond law with a
+  // softening tail"): strength and fracture energy are both the scene's at any horizon.
+  bool softeningTail = false;
   // Crushing (docs/milling-physics.md): bonds also fail in compression, once their stretch
   // falls below -compressiveStrength / E, the axial strain of a uniaxial test at that stress.
   // Unset: the elastic-brittle PMB of Silling & Askari, bonds fail only in tension.
