@@ -11,6 +11,7 @@
 #include "core/physics/bond_tail.hpp"
 #include "core/physics/integrator.hpp"
 #include "core/physics/pmb_forces.hpp"
+#include "core/run/run_summary.hpp"
 #include "kernel_test_support.hpp"
 #include "test_support.hpp"
 
@@ -212,4 +213,26 @@ TEST(Softening, ACrackPlaneCostsTheScenesFractureEnergyAtAnyHorizon) {
     EXPECT_NEAR(soft.dissipated / brittle.dissipated, k, 0.01 * k);
     EXPECT_NEAR(soft.dissipated, soft.lawG0, 0.2 * soft.lawG0);
   }
+}
+
+// A milling run whose bonds soften (and crush): the bodies' and supports' work equals what the
+// ice gained plus what it dissipated within 5 %, the tail's work one of the items.
+TEST(Softening, EnergyBalanceOfAMillingRunCloses) {
+  // Half the brittle s0 of G0 = 2 J/m^2 at this horizon: k of about 4.
+  const auto model = test::modelFromToml(test::miniMillingScene(
+      "critical_stretch = 7.5e-5\nbond_law = \"softening\"\ncompressive_strength = 5e6\n"
+      "crushed_damping_ratio = 0.5\ncrushed_friction = 0.3\n"));
+  ASSERT_TRUE(model->material.softens());
+  State state = makeInitialState(*model);
+  while (static_cast<long>(state.step) < model->time.steps) step(*model, state);
+  const EnergyBalance b = energyBalance(state, energy(*model, state));
+  std::printf(
+      "input %.4g J, gained %.4g J, dissipated %.4g J (fracture %.3g, softening %.3g, contact "
+      "%.3g, layers %.3g, granular %.3g, yield %.3g); residual %.2f %%\n",
+      b.input, b.gained, b.dissipated, state.ledger.fracture, state.ledger.softening,
+      state.ledger.contactLoss, state.ledger.layerLoss, state.ledger.granularLoss,
+      state.ledger.crushing, 100 * b.relativeResidual);
+  ASSERT_GT(state.contactEvents, 0u);
+  ASSERT_GT(state.ledger.softening, 0) << "no bond softened";
+  EXPECT_LT(b.relativeResidual, 0.05);
 }
