@@ -95,6 +95,36 @@ TEST(Softening, EveryKernelPathSoftensAsTheReference) {
   }
 }
 
+// The float kernel (the milling scenes' precision) softens as the double one, each of its
+// passes: the forces within 0.1 % of the largest, the tail's work within 0.1 %, the same
+// bonds at the tail's end but for a few whose end falls within float round-off.
+TEST(Softening, FloatKernelSoftensAsTheDoubleOne) {
+  const auto model =
+      test::modelFromToml(test::kBlock, {"ice.bond_law=\"softening\"", "ice.fracture_energy=40"});
+  State start = makeInitialState(*model);
+  test::deform(*model, start, 7e-4, 7);
+  State reference = start;
+  computeForcesReference(*model, reference);
+  ASSERT_GT(reference.ledger.softening, 0);
+  for (BondLayout layout : {BondLayout::Rows, BondLayout::Best}) {
+    for (SimdTarget pass : runnableSimdTargets()) {
+      SCOPED_TRACE(simdTargetName(pass));
+      State single = start;
+      computeForcesFast(*model, single, Precision::Float, pass, layout);
+      const double scale = test::maxNorm(reference.force);
+      double worst = 0;
+      for (std::size_t i = 0; i < model->particleCount(); ++i) {
+        worst = std::max(worst, (single.force[i] - reference.force[i]).norm());
+      }
+      EXPECT_LT(worst, 1e-3 * scale);
+      EXPECT_NEAR(single.ledger.softening, reference.ledger.softening,
+                  1e-3 * reference.ledger.softening);
+      const double broken = static_cast<double>(reference.brokenBonds);
+      EXPECT_NEAR(static_cast<double>(single.brokenBonds), broken, 1e-3 * broken + 2);
+    }
+  }
+}
+
 // A tail of no length is the brittle law bit for bit; a fracture energy below the brittle
 // bond's is refused, naming the key; the tail needs both of its parameters.
 TEST(Softening, SceneChecks) {
