@@ -118,6 +118,16 @@ TEST(Scene, BodyIndexOfTwentyDigitsIsPastTheEntries) {
   EXPECT_NE(e.find("past the 1 [[body]] entries"), std::string::npos) << e;
 }
 
+TEST(Scene, AnArrayOfHugeNumbersIsRefusedAtTheKey) {
+  // A block centred 8.9e84 m up passed the reader, and the bond search's cell list turned
+  // the coordinate into an integer that overflowed (UBSan, found by the fuzz target).
+  const std::string e = errorOf(kValid, {"ice.center=[0.0, 0.0, 8.9e84]"});
+  EXPECT_NE(e.find("ice.center"), std::string::npos) << e;
+  EXPECT_NE(e.find("at most 1e6"), std::string::npos) << e;
+  EXPECT_NE(errorOf(kPropeller, {"body.0.velocity=[-2e6, 0, 0]"}).find("body.0.velocity"),
+            std::string::npos);
+}
+
 TEST(Scene, TwoChordwisePanelsAreRefusedAtTheKey) {
   // The scene allowed 2; the mesh needs 3 and said so without naming the file or the key.
   const std::string e = errorOf(kPropeller, {"body.0.chordwise_panels=2"});

@@ -127,6 +127,11 @@ Vec3 TableReader::vec3(const std::string& key, std::optional<Vec3> fallback) {
   for (int i = 0; i < 3; ++i) {
     auto v = (*a)[static_cast<std::size_t>(i)].value<double>();
     if (!v || !std::isfinite(*v)) fail(key, "must be an array of 3 finite numbers [x, y, z]");
+    // Positions, sizes and velocities of a scene in m and m/s: a component beyond this is a
+    // typo, and one of 1e85 m overflowed the cell lists' integer coordinates.
+    if (std::abs(*v) > kVec3Magnitude) {
+      fail(key, "must be an array of 3 numbers of magnitude at most 1e6 [x, y, z]");
+    }
     out[i] = *v;
   }
   return out;

@@ -27,7 +27,9 @@ class TableReader {
   bool boolean(const std::string& key, std::optional<bool> fallback);
   std::string string(const std::string& key, std::optional<std::string> fallback,
                      const std::vector<std::string>& allowed = {});
+  // An array of 3 finite numbers, each of magnitude at most kVec3Magnitude.
   Vec3 vec3(const std::string& key, std::optional<Vec3> fallback);
+  static constexpr double kVec3Magnitude = 1e6;
   // An array of strings, each one of `allowed`, none twice; empty when the key is absent.
   std::vector<std::string> stringArray(const std::string& key,
                                        const std::vector<std::string>& allowed);
