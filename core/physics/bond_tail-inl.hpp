@@ -15,15 +15,6 @@ namespace propice {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <class D>
-struct TailLanes {
-  hn::Mask<D> softens;  // lanes whose set moved along the tail
-  hn::Mask<D> ends;     // lanes whose force reached zero: they break
-  hn::Vec<D> stretch;   // the elastic stretch after the step
-  hn::Vec<D> set;       // the set after it
-  hn::Vec<D> work;      // in units of c beta V^2 |xi|, zero outside `softens`
-};
-
 // tailWork of bond_tail.hpp.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V tailWorkLanes(D d, V from, V to, V s0, V inverse) {
@@ -36,27 +27,30 @@ HWY_INLINE V tailWorkLanes(D d, V from, V to, V s0, V inverse) {
 }
 
 // tensionTailStep of bond_tail.hpp for the lanes of `intact`; the other lanes come back as
-// they went in.
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE TailLanes<D> tensionTailLanes(D d, hn::Mask<D> intact, V elastic, V set, V s0, V ratio,
-                                         V inverse, V slope) {
+// they went in. Returns whether any lane softened. Out: `softens` (the lanes whose set moved),
+// `ends` (those whose force reached zero: they break), and in place `elastic` (the elastic
+// stretch after the step), `set` (the set after it) and `work` (the tail's work added, in
+// units of c beta V^2 |xi|). References, not a struct: SVE's vectors and masks are sizeless
+// types, which cannot be members.
+template <class D, class V = hn::Vec<D>, class M = hn::Mask<D>>
+HWY_INLINE bool tensionTailLanes(D d, M intact, V s0, V ratio, V inverse, V slope, V& elastic,
+                                 V& set, V& work, M& softens, M& ends) {
   const V zero = hn::Zero(d);
   const V cap = hn::NegMulAdd(hn::Max(set, zero), inverse, s0);
-  const auto softens = hn::And(intact, hn::Lt(cap, elastic));
-  TailLanes<D> r{softens, hn::FirstN(d, 0), elastic, set, zero};
-  if (hn::AllFalse(d, softens)) return r;
+  softens = hn::And(intact, hn::Lt(cap, elastic));
+  ends = hn::FirstN(d, 0);
+  if (hn::AllFalse(d, softens)) return false;
   const V total = hn::Add(elastic, set);
   const V past = hn::Sub(total, s0);
   const V newSet = hn::IfThenElse(hn::Lt(past, zero), past, hn::Mul(past, slope));
   const V fullSet = hn::Mul(ratio, s0);
-  const auto ends = hn::And(softens, hn::Or(hn::Le(fullSet, newSet), hn::Le(cap, zero)));
+  ends = hn::And(softens, hn::Or(hn::Le(fullSet, newSet), hn::Le(cap, zero)));
   const V reached = hn::IfThenElse(ends, hn::Max(hn::Min(newSet, fullSet), set), newSet);
-  r.ends = ends;
-  r.stretch =
+  work = hn::Add(work, hn::IfThenElseZero(softens, tailWorkLanes(d, set, reached, s0, inverse)));
+  elastic =
       hn::IfThenElse(softens, hn::IfThenElseZero(hn::Not(ends), hn::Sub(total, newSet)), elastic);
-  r.set = hn::IfThenElse(softens, hn::IfThenElse(ends, total, newSet), set);
-  r.work = hn::IfThenElseZero(softens, tailWorkLanes(d, set, reached, s0, inverse));
-  return r;
+  set = hn::IfThenElse(softens, hn::IfThenElse(ends, total, newSet), set);
+  return true;
 }
 
 }  // namespace HWY_NAMESPACE

@@ -92,17 +92,16 @@ HWY_INLINE void rowPassLanes(const RowInput<T>& in, RowOutput<T>& out) {
       if (softens) {
         // The generic pass's softening tail (bond_tail.hpp); a lane that yielded in
         // compression is far from its cap.
-        const auto step = tensionTailLanes(d, hn::AndNot(yields, intact), s, set, hn::Min(s0i, s0j),
-                                           tailRatio, tailInverse, tailSlope);
-        if (!hn::AllFalse(d, step.softens)) {
-          tailWork = hn::MulAdd(hn::Add(energy, energy), step.work, tailWork);
-          hn::Store(step.set, d, setLanes);
-          const std::uint64_t softBits = bitsFromMask(d, step.softens);
+        V tailSet = set, stepWork = zero;
+        auto softened = hn::FirstN(d, 0);
+        if (tensionTailLanes(d, hn::AndNot(yields, intact), hn::Min(s0i, s0j), tailRatio,
+                             tailInverse, tailSlope, s, tailSet, stepWork, softened, tailEnds)) {
+          tailWork = hn::MulAdd(hn::Add(energy, energy), stepWork, tailWork);
+          hn::Store(tailSet, d, setLanes);
+          const std::uint64_t softBits = bitsFromMask(d, softened);
           for (unsigned l = 0; l < n; ++l) {
             if (softBits >> l & 1u) in.plasticSet[k + l] = static_cast<double>(setLanes[l]);
           }
-          s = step.stretch;
-          tailEnds = step.ends;
         }
       }
     }

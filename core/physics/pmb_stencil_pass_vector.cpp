@@ -150,16 +150,15 @@ HWY_INLINE void stencilPassLanes(const StencilInput<T>& in, const StencilRun& ru
           if (softens) {
             // The generic pass's softening tail (bond_tail.hpp); a lane that yielded in
             // compression is far from its cap.
-            const auto step =
-                tensionTailLanes(d, hn::AndNot(yields, intact), s, set, hn::Min(s0i, s0j),
-                                 tailRatio, tailInverse, tailSlope);
-            if (!hn::AllFalse(d, step.softens)) {
-              tailWork = hn::MulAdd(hn::Add(energy, energy), step.work, tailWork);
-              hn::BlendedStore(step.set, step.softens, d, setLanes);
-              s = step.stretch;
-              tailEnds = step.ends;
+            V tailSet = set, stepWork = zero;
+            auto softened = hn::FirstN(d, 0);
+            if (tensionTailLanes(d, hn::AndNot(yields, intact), hn::Min(s0i, s0j), tailRatio,
+                                 tailInverse, tailSlope, s, tailSet, stepWork, softened,
+                                 tailEnds)) {
+              tailWork = hn::MulAdd(hn::Add(energy, energy), stepWork, tailWork);
+              hn::BlendedStore(tailSet, softened, d, setLanes);
               yieldList[yieldCount++] = {
-                  word, static_cast<std::uint32_t>(bitsFromMask(d, step.softens) << c)};
+                  word, static_cast<std::uint32_t>(bitsFromMask(d, softened) << c)};
             }
           }
         }
