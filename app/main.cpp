@@ -13,6 +13,7 @@
 #include "app/commands.hpp"
 #include "core/base/errors.hpp"
 #include "core/base/simd_target.hpp"
+#include "core/run/stepping_plan.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"propice: a rigid propeller milling peridynamic ice"};
@@ -30,6 +31,12 @@ int main(int argc, char** argv) {
                  "instruction set of the bond passes: best, scalar, sse4, avx2, avx512, neon, sve, "
                  "sve2 (default: the scene's simd key, else best; PROPICE_SIMD does the same)")
       ->check(CLI::IsMember(propice::simdTargetNames()));
+  std::string layout;
+  cli.add_option("--layout", layout,
+                 "bond layout: best (the probe's choice), stencil, rows (default: best; "
+                 "PROPICE_LAYOUT does the same); with --threads it gives the same bits run "
+                 "after run")
+      ->check(CLI::IsMember({"best", "stencil", "rows"}));
   bool noProbeCache = false;
   cli.add_flag("--no-probe-cache", noProbeCache,
                "time this machine again instead of reading the cached probe "
@@ -48,6 +55,8 @@ int main(int argc, char** argv) {
   }
   // The model reads it when it is built, in whichever thread builds it.
   if (!simd.empty()) setenv(propice::kSimdEnvironmentVariable, simd.c_str(), 1);
+  // Read where the run's layout is planned (core/run/stepping_plan.hpp).
+  if (!layout.empty()) setenv(propice::kLayoutEnvironmentVariable, layout.c_str(), 1);
   // Read where the probe's cache options are made (core/run/probe_cache.hpp).
   if (noProbeCache) setenv("PROPICE_NO_PROBE_CACHE", "1", 1);
   try {

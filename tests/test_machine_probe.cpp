@@ -5,16 +5,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
+#include "core/base/errors.hpp"
 #include "core/physics/pmb_forces.hpp"
 #include "core/run/cost_estimate.hpp"
 #include "core/run/probe_cache.hpp"
+#include "core/run/run_estimate.hpp"
 #include "core/run/stepping_plan.hpp"
+#include "core/scene/scene.hpp"
 #include "probe_test_support.hpp"
 #include "test_support.hpp"
 
@@ -330,6 +334,40 @@ TEST(SteppingPlan, TakesTheLayoutTheProbeFoundFaster) {
       planStepping(fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), size, 0, {}, BondLayout::Rows, 2);
   EXPECT_EQ(fixed.layout, BondLayout::Rows);
   EXPECT_FALSE(fixed.stencil);
+}
+
+// A layout the user fixes (`propice --layout`, PROPICE_LAYOUT) is the run's whatever the probe
+// found faster: the two layouts sum the bonds in different orders, and a run whose probe was
+// replaced in between could otherwise take the other one and other bits.
+TEST(SteppingPlan, ALayoutTheUserFixesIsTheRunsWhateverTheProbeSays) {
+  const Scene scene = parseScene(test::miniMillingScene(""),
+                                 std::string(PROPICE_SOURCE_DIR) + "/tests/inline.toml");
+  const ProbeFigures stencilFaster = fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5);
+  const ProbeFigures rowsFaster = fakeProbeFigures(2e-9, 1.6e-9, 1e-5, 3e-5);
+  const char* before = std::getenv(kLayoutEnvironmentVariable);
+  const std::string keep = before ? before : "";
+  unsetenv(kLayoutEnvironmentVariable);
+  EXPECT_EQ(estimateRun(scene, 2, &stencilFaster).layout, BondLayout::Best);
+  EXPECT_EQ(estimateRun(scene, 2, &rowsFaster).layout, BondLayout::Rows);
+  setenv(kLayoutEnvironmentVariable, "rows", 1);
+  EXPECT_EQ(estimateRun(scene, 2, &stencilFaster).layout, BondLayout::Rows);
+  setenv(kLayoutEnvironmentVariable, "stencil", 1);
+  EXPECT_EQ(estimateRun(scene, 2, &rowsFaster).layout, BondLayout::Best);
+  setenv(kLayoutEnvironmentVariable, "best", 1);
+  EXPECT_EQ(estimateRun(scene, 2, &rowsFaster).layout, BondLayout::Rows);
+  setenv(kLayoutEnvironmentVariable, "diagonal", 1);
+  try {
+    (void)estimateRun(scene, 2, &rowsFaster);
+    ADD_FAILURE() << "an unknown layout was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("PROPICE_LAYOUT"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("best, stencil, rows"), std::string::npos) << e.what();
+  }
+  if (before) {
+    setenv(kLayoutEnvironmentVariable, keep.c_str(), 1);
+  } else {
+    unsetenv(kLayoutEnvironmentVariable);
+  }
 }
 
 TEST(SteppingPlan, TakesTheFasterThreadCount) {

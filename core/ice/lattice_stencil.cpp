@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/ice/particle_order.hpp"
+
 namespace propice {
 
 namespace {
@@ -64,10 +66,10 @@ std::optional<LatticeStencil> buildLatticeStencil(const std::vector<Vec3>& refer
   const Bounds3 bounds = boundsOf(reference);
   const Vec3& lo = bounds.lo;
   const Vec3 span = bounds.span();
-  // Axes by span: fast = longest, slow = second longest, mid = shortest.
-  std::array<int, 3> bySpan = {0, 1, 2};
-  std::stable_sort(bySpan.begin(), bySpan.end(), [&](int a, int b) { return span[a] > span[b]; });
-  const int fast = bySpan[0], slow = bySpan[1], mid = bySpan[2];
+  // The model's own axes (particle_order.hpp), so that on a model ordered by localityOrder the
+  // kernel order is the model's.
+  const std::array<int, 3> axes = latticeAxes(span);
+  const int slow = axes[0], mid = axes[1], fast = axes[2];
   std::array<long, 3> extent{};
   for (int a = 0; a < 3; ++a) extent[a] = std::lround(span[a] / dx) + 1;
   if (extent[fast] > 65535) {

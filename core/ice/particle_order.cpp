@@ -7,16 +7,19 @@
 
 namespace propice {
 
+std::array<int, 3> latticeAxes(const Vec3& span) {
+  std::array<int, 3> bySpan = {0, 1, 2};
+  std::stable_sort(bySpan.begin(), bySpan.end(), [&](int a, int b) { return span[a] > span[b]; });
+  return {bySpan[1], bySpan[2], bySpan[0]};
+}
+
 std::vector<std::uint32_t> localityOrder(const std::vector<Vec3>& points, double dx) {
   std::vector<std::uint32_t> order(points.size());
   std::iota(order.begin(), order.end(), 0u);
   if (points.empty()) return order;
   const Bounds3 bounds = boundsOf(points);
   const Vec3& lo = bounds.lo;
-  // Axes from slowest (most cells) to fastest (fewest); ties keep z, y, x as the lattice.
-  std::array<int, 3> axes = {2, 1, 0};
-  const Vec3 span = bounds.span();
-  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return span[a] > span[b]; });
+  const std::array<int, 3> axes = latticeAxes(bounds.span());
   // Integer cell coordinates, so that points of one lattice plane compare equal exactly.
   std::vector<std::array<long, 3>> key(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {

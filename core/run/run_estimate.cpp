@@ -172,7 +172,8 @@ RunEstimate estimateRun(const Scene& scene, int threads, const ProbeFigures* fig
   // A lattice block: the stencil can walk its bonds (an ice that crushes too).
   e.stencilPossible = true;
   if (figures) {
-    const SteppingPlan plan = planStepping(*figures, runSizeOf(e), threads);
+    const SteppingPlan plan =
+        planStepping(*figures, runSizeOf(e), threads, {}, requestedBondLayout());
     e.threads = plan.threads;
     e.layout = plan.layout;
     e.expectedWallTime_s = plan.cost.expectedWallTime;

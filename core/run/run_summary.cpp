@@ -13,6 +13,7 @@
 #include "core/ice/boundary.hpp"
 #include "core/physics/integrator.hpp"
 #include "core/physics/pmb_forces.hpp"
+#include "core/run/stepping_plan.hpp"
 
 namespace propice {
 
@@ -140,7 +141,9 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
       2.0 * model.bonds.size() / std::max<std::size_t>(1, model.particleCount());
   std::string whyNot;
   if (model.bondLayout == BondLayout::Rows) {
-    j["bond_loop"] = "partner-list rows (the faster layout here, see stepping.why)";
+    j["bond_loop"] = requestedBondLayout() == BondLayout::Rows
+                         ? "partner-list rows (as asked: --layout rows)"
+                         : "partner-list rows (the faster layout here, see stepping.why)";
   } else {
     j["bond_loop"] = usesLatticeStencil(model, &whyNot) ? std::string("lattice stencil")
                                                         : "partner-list rows (" + whyNot + ")";

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
+
+#include "core/base/errors.hpp"
 
 namespace propice {
 
@@ -36,6 +39,16 @@ int requestedThreads(int requested) {
   const char* env = std::getenv("OMP_NUM_THREADS");
   if (env && *env) return omp_get_max_threads();
   return 0;
+}
+
+std::optional<BondLayout> requestedBondLayout() {
+  const char* env = std::getenv(kLayoutEnvironmentVariable);
+  const std::string name = env ? env : "";
+  if (name.empty() || name == "best") return std::nullopt;
+  if (name == "stencil") return BondLayout::Best;
+  if (name == "rows") return BondLayout::Rows;
+  throw InputError(std::string(kLayoutEnvironmentVariable) + " (or --layout)",
+                   "\"" + name + "\" is not a bond layout; allowed: best, stencil, rows");
 }
 
 std::vector<int> candidateThreadCounts(const ProbeFigures& figures, int fixedThreads,

@@ -29,6 +29,16 @@ struct SteppingPlan {
 // that is set (`propice --threads N` sets it), else 0: the plan's to choose.
 int requestedThreads(int requested);
 
+// The bond layout a user fixed through PROPICE_LAYOUT (`propice --layout` sets it): "stencil"
+// (the lattice stencil wherever the bonds are one, BondLayout::Best) or "rows"; unset, empty or
+// "best": std::nullopt, the plan's to choose by the machine probe's rates. The two layouts sum
+// a particle's bonds in different orders, so a user who wants the same bits run after run
+// fixes it with the threads: a probe taken under load is replaced by the first run that finds
+// the machine quiet, and its rates may choose the other layout. Throws InputError naming
+// PROPICE_LAYOUT for any other value.
+std::optional<BondLayout> requestedBondLayout();
+inline constexpr const char* kLayoutEnvironmentVariable = "PROPICE_LAYOUT";
+
 // The fastest choice for `size` by estimateCost, among the layouts (both where the stencil
 // is possible; `fixedLayout` when given, as a resumed run's) and the thread counts probed
 // (`fixedThreads` when > 0). Ties go to the stencil and to fewer threads.

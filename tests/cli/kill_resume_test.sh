@@ -7,9 +7,13 @@
 # at 2 the forces of the resumed part must also be summed in the same order as the straight run's.
 # Usage: kill_resume_test.sh PROPICE SCENE OUTDIR [TRIALS] [THREADS]
 set -euo pipefail
-propice=$1 scene=$2 out=$3 trials=${4:-5} threads=${5:-1}
+propice=$1 scene=$2 out=$3 trials=${4:-5} threads=${5:-1} layout=${6:-best}
 rm -rf "$out" && mkdir -p "$out"
-run=(--threads "$threads" --quiet)
+# The threads and the bond layout fixed, as a user who wants the same bits run after run fixes
+# them: the two layouts sum the bonds in different orders, and a machine probe taken while
+# other tests loaded the cores is replaced by the first run that finds them quiet, whose rates
+# may choose the other layout for the fresh runs compared here (a resume keeps its checkpoint's).
+run=(--threads "$threads" --layout "$layout" --quiet)
 # A machine-probe cache of this test's own, filled before the uninterrupted run is timed:
 # every run reads the same figures, takes the same bond layout, and pays no probe.
 export XDG_CACHE_HOME=$out/cache
