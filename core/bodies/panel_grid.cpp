@@ -109,6 +109,14 @@ void PanelGrid::forEachCellIn(const Vec3& lo, const Vec3& hi, Visit&& visit) con
 }
 
 SegmentHit PanelGrid::firstEntry(const Vec3& a, const Vec3& b) const {
+  return firstCrossing(a, b, true);
+}
+
+SegmentHit PanelGrid::firstExit(const Vec3& a, const Vec3& b) const {
+  return firstCrossing(a, b, false);
+}
+
+SegmentHit PanelGrid::firstCrossing(const Vec3& a, const Vec3& b, bool entering) const {
   SegmentHit best;
   const Vec3 dir = b - a;
   if (dir.squaredNorm() == 0) return best;
@@ -116,7 +124,9 @@ SegmentHit PanelGrid::firstEntry(const Vec3& a, const Vec3& b) const {
   forEachCellIn(a.cwiseMin(b), a.cwiseMax(b), [&](std::size_t cell) {
     for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
       const Triangle& tr = tris_[items_[k]];
-      if (dir.dot(tr.normal) >= 0) continue;  // leaving or grazing: not an entry
+      // Grazing crosses neither way; an entry runs against the outward normal, an exit with it.
+      const double along = dir.dot(tr.normal);
+      if (entering ? along >= 0 : along <= 0) continue;
       const double t = segmentTriangle(a, dir, tr.a, tr.e1, tr.e2);
       if (t >= 0 && t <= 1 && t < bestT) {
         bestT = t;

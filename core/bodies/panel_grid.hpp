@@ -25,6 +25,8 @@ class PanelGrid {
   // First crossing of segment a -> b from outside to inside (the direction opposes the
   // triangle's outward normal). Triangles are the two halves of each quad.
   SegmentHit firstEntry(const Vec3& a, const Vec3& b) const;
+  // First crossing of segment a -> b from inside to outside (along the outward normal).
+  SegmentHit firstExit(const Vec3& a, const Vec3& b) const;
   // True when p lies inside any closed panel group (ray parity per group).
   bool inside(const Vec3& p) const;
   // The nearest point on the surface to p and that triangle's outward normal.
@@ -45,6 +47,7 @@ class PanelGrid {
   };
   template <class Visit>
   void forEachCellIn(const Vec3& lo, const Vec3& hi, Visit&& visit) const;
+  SegmentHit firstCrossing(const Vec3& a, const Vec3& b, bool entering) const;
 
   std::vector<Triangle> tris_;
   int groups_ = 0;

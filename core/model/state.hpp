@@ -57,10 +57,22 @@ struct EnergyLedger {
   double granularLoss = 0;   // taken by the crushed ice's damping and friction [J]
   double crushing = 0;       // plastic work of bonds yielding in compression [J]
   double softening = 0;      // work of bonds softening past their peak stretch (the tail) [J]
+  // A crushing body's capped impulses' work less the kinetic energy they gave (the crushing
+  // at its panels; BodySpec::crushingPressure) [J]
+  double panelCrushing = 0;
   double input() const { return bodyWork + placementWork + supportWork; }
   double dissipated() const {
-    return fracture + contactLoss + layerLoss + granularLoss + crushing + softening;
+    return fracture + contactLoss + layerLoss + granularLoss + crushing + softening + panelCrushing;
   }
+};
+
+// Where a particle entered a crushing body's surface (body frame), kept while the body crushes
+// through it: its depth below that plane is how much of it has been crushed.
+struct PanelEntry {
+  std::int32_t body = -1;  // -1: in contact with no crushing body
+  std::int32_t group = 0;  // the entered panel's group, for the loads per group
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();  // outward unit normal of the entered panel
 };
 
 struct State {
@@ -99,6 +111,11 @@ struct State {
   Vec3 supportImpulseOnIce = Vec3::Zero();  // [N s]
   Vec3 initialMomentum = Vec3::Zero();      // [N s]
   std::size_t contactEvents = 0;            // particles put back on a surface, cumulative
+  // A crushing body's contact (BodySpec::crushingPressure): each particle's entry, and how
+  // many particles it has crushed through (their bonds broken, left as crushed ice). Empty and
+  // 0 when no body crushes.
+  std::vector<PanelEntry> panelEntry;
+  std::size_t crushedThrough = 0;
   // External forces at the last evaluation, used by the next step's first half kick.
   Vec3 heldForce = Vec3::Zero();  // bonds' pull on held particles [N]
   Wrench indenterForce;           // LAMMPS-style indenter force on the ice [N]

@@ -3,6 +3,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace propice {
 
 namespace {
@@ -15,21 +18,34 @@ struct ContactEvent {
 };
 
 // Velocity after contact: the normal part of the velocity relative to the surface is
-// removed when it points inward; Coulomb friction takes up to mu |dv_n| of the tangential.
-Vec3 contactVelocity(const Vec3& v, const Vec3& surfaceVelocity, const Vec3& n, double friction) {
+// removed when it points inward, by at most `normalLimit` (a crushing body's impulse limit over
+// the particle's mass); Coulomb friction takes up to mu |dv_n| of the tangential.
+Vec3 contactVelocity(const Vec3& v, const Vec3& surfaceVelocity, const Vec3& n, double friction,
+                     double normalLimit = std::numeric_limits<double>::infinity()) {
   const Vec3 rel = v - surfaceVelocity;
   const double vn = rel.dot(n);
   if (vn >= 0) return v;
-  Vec3 out = v - vn * n;
+  const double dvn = std::min(-vn, normalLimit);
+  Vec3 out = v + dvn * n;
   if (friction > 0) {
     const Vec3 vt = rel - vn * n;
     const double speed = vt.norm();
-    if (speed > 0) out -= std::min(speed, friction * -vn) / speed * vt;
+    if (speed > 0) out -= std::min(speed, friction * dvn) / speed * vt;
   }
   return out;
 }
 
+// A stretch limit every bond exceeds: a particle crushed through loses all its bonds at the
+// next force evaluation, through the bond passes' own test (so each layout and instruction set
+// breaks them the same way, and their elastic energy is booked as fracture). Within float.
+constexpr double kCrushedThroughStretchLimit = -1e30;
+
 }  // namespace
+
+bool hasCrushingBody(const Model& model) {
+  return std::any_of(model.bodies.begin(), model.bodies.end(),
+                     [](const RigidBody& b) { return b.spec.crushingPressure.has_value(); });
+}
 
 ContactStepStats resolveContacts(const Model& model, State& state, double t_s, double dt_s) {
   ContactStepStats stats;
@@ -64,15 +80,75 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
     // (docs/milling-physics.md, "Energy balance").
     double impulseWork = 0, placementWork = 0, kineticGain = 0;
     const double mass = model.particleMass;
+    // A crushing body (docs/milling-physics.md, "Crushing at the panels"): a particle that has
+    // entered its surface gets at most p_c dx^2 dt of normal impulse a step, its face's share
+    // of the crushing pressure, and is not put back on the surface. Where the body moves into
+    // the ice faster than that can push it, the face crushes through the particle; once the
+    // face is a particle's thickness (dx) past its entry point, it is crushed through: its
+    // bonds break, and it is crushed ice that the body passes. A layer dx deep is then in
+    // contact, one particle a column, so the face carries p_c whatever dx, and each particle
+    // crushed costs about p_c dx^3: a crushing energy per volume of p_c.
+    const bool crushes = body.spec.crushingPressure.has_value();
+    const double dx = model.material.dx;
+    const double crushLimit = crushes ? *body.spec.crushingPressure * dx * dx * dt_s / mass : 0;
+    const int bodyIndex = static_cast<int>(b);
+    double crushWork = 0, crushGain = 0;
+    std::size_t crushedThrough = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : candidates, impulseWork, placementWork, \
-                                                        kineticGain)
+                                                        kineticGain, crushWork, crushGain,      \
+                                                        crushedThrough)
     {
       auto& mine = events[static_cast<std::size_t>(omp_get_thread_num())];
+      // The capped impulse of a crushing body on particle i at world point x, across the
+      // entered panel's plane (body-frame normal).
+      const auto crush = [&](std::size_t i, const Vec3& x, const Vec3& normal, int group) {
+        const Vec3 vBefore = state.velocity[i];
+        const Vec3 surfaceVelocity = body.velocityAt(x, t_s + dt_s);
+        const Vec3 vAfter = contactVelocity(vBefore, surfaceVelocity, after.rotation * normal,
+                                            body.spec.friction, crushLimit);
+        if (vAfter == vBefore) return;
+        const Vec3 impulse = mass * (vAfter - vBefore);
+        crushWork += impulse.dot(surfaceVelocity);
+        // The kinetic energy the impulse gives, at the full step where the ledger counts it:
+        // the half kick that follows adds F dt / 2m to both velocities, so the gain has the
+        // cross term J . F dt / 2m (F of the last evaluation). Under sustained crushing the
+        // bonds push back with F = -J / dt, and the term is -J^2 / 2m an event: without it the
+        // ledger lost p_c dt / (2 rho dx v) of the work, 3.3 % on the plate test.
+        crushGain += 0.5 * mass * (vAfter.squaredNorm() - vBefore.squaredNorm()) +
+                     0.5 * dt_s / mass * impulse.dot(state.force[i]);
+        state.velocity[i] = vAfter;
+        mine.push_back({static_cast<std::uint32_t>(i), group, impulse, x});
+      };
+      // Past a particle's thickness the face has crushed through it.
+      const auto crushThrough = [&](std::size_t i) {
+        state.panelEntry[i] = PanelEntry{};
+        state.stretchLimit[i] = kCrushedThroughStretchLimit;
+        ++crushedThrough;
+      };
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         if (model.held[i]) continue;
         const Vec3& xNew = state.position[i];
         const Vec3& xOld = state.work.previousPosition[i];
+        if (crushes && state.panelEntry[i].body == bodyIndex) {
+          PanelEntry& entry = state.panelEntry[i];
+          const Vec3 yNew = after.rotation.transpose() * (xNew - after.translation);
+          const Vec3 yOld = before.rotation.transpose() * (xOld - before.translation);
+          // Out through a face (backed out, or through a part of the body thinner than dx).
+          if (body.grid.firstExit(yOld, yNew).hit) {
+            entry = PanelEntry{};
+            continue;
+          }
+          const double depth = (entry.point - yNew).dot(entry.normal);
+          if (depth <= 0) {
+            entry = PanelEntry{};
+          } else if (depth >= dx) {
+            crushThrough(i);
+          } else {
+            crush(i, xNew, entry.normal, entry.group);
+          }
+          continue;
+        }
         // Swept-volume culling: only particles that can touch the body this step.
         const double travel = (xNew - xOld).norm();
         if ((xNew - after.translation).norm() > reach + travel + offset) continue;
@@ -94,6 +170,16 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
           if (body.grid.inside(yNew)) hit = body.grid.nearestSurface(yNew);
         }
         if (!hit.hit) continue;
+        if (crushes) {
+          const int group = body.mesh.group[hit.panel];
+          state.panelEntry[i] = PanelEntry{bodyIndex, group, hit.point, hit.normal};
+          if ((hit.point - yNew).dot(hit.normal) >= dx) {
+            crushThrough(i);
+          } else {
+            crush(i, xNew, hit.normal, group);
+          }
+          continue;
+        }
         // Back to the surface along its normal from the end point (not to the entry point):
         // the motion along the surface is kept, so position and velocity stay consistent.
         // Putting the particle back at the entry point instead loses its tangential travel
@@ -127,6 +213,9 @@ ContactStepStats resolveContacts(const Model& model, State& state, double t_s, d
     state.ledger.bodyWork += impulseWork;
     state.ledger.placementWork += placementWork;
     state.ledger.contactLoss += impulseWork - kineticGain;
+    state.ledger.bodyWork += crushWork;
+    state.ledger.panelCrushing += crushWork - crushGain;
+    state.crushedThrough += crushedThrough;
     for (const auto& list : events) {
       for (const ContactEvent& e : list) {
         state.contactImpulseOnIce += e.impulse;

@@ -131,6 +131,7 @@ State makeInitialState(const Model& model) {
   s.stretchLimit.assign(n, model.material.criticalStretch);
   if (model.material.hasPlasticSets()) s.plasticSet.assign(model.bonds.size(), 0.0);
   if (!model.absorbHalfStepDecay.empty()) s.layerDetached.assign(n, 0);
+  if (hasCrushingBody(model)) s.panelEntry.assign(n, PanelEntry{});
   s.work.previousPosition = s.position;
   s.loads.reset(model.bodies, model.scene.output.loadInterval);
   evaluateForces(model, s);

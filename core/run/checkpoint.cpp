@@ -28,7 +28,8 @@ namespace {
 
 constexpr char kMagic[] = "PROPICE CHECKPOINT\n";
 constexpr std::size_t kMagicBytes = sizeof kMagic - 1;
-constexpr std::uint32_t kFormat = 2;  // 2: the bond layout after the thread count
+constexpr std::uint32_t kFormat =
+    3;  // 2: the bond layout after the thread count; 3: panel crushing
 constexpr std::size_t kTrailerBytes = 2 * sizeof(std::uint64_t);
 
 std::uint64_t fnv1a(const unsigned char* data, std::size_t n, std::uint64_t h) {
@@ -198,6 +199,8 @@ void stateFields(Io& io, S& s) {
   io.field(s.supportImpulseOnIce);
   io.field(s.initialMomentum);
   io.field(s.contactEvents);
+  io.field(s.panelEntry);
+  io.field(s.crushedThrough);
   io.field(s.heldForce);
   io.field(s.indenterForce);
   io.field(s.work.previousPosition);
@@ -230,6 +233,12 @@ void readState(Reader& r, const Model& model, State& s, const std::string& path)
   expectSize(s.work.previousPosition, n, "previous positions", path);
   expectSize(s.broken, bonds, "broken flags", path);
   expectSize(s.plasticSet, model.material.hasPlasticSets() ? bonds : 0, "plastic sets", path);
+  expectSize(s.panelEntry, hasCrushingBody(model) ? n : 0, "panel entries", path);
+  for (const PanelEntry& e : s.panelEntry) {
+    if (e.body >= static_cast<std::int32_t>(model.bodies.size())) {
+      expectSize(s.panelEntry, 0, "panel entries", path);
+    }
+  }
   if (!pairs.at.empty()) {
     expectSize(pairs.at, n, "unbonded-pair positions", path);
     expectSize(pairs.listed, n, "unbonded-pair flags", path);

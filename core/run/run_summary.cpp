@@ -85,6 +85,7 @@ nlohmann::json energyBalanceJson(const Model& model, const State& state) {
                      {"crushed_ice", l.granularLoss},
                      {"crushing", l.crushing},
                      {"softening", l.softening},
+                     {"panel_crushing", l.panelCrushing},
                      {"total", b.dissipated}};
   j["residual"] = b.input - b.gained - b.dissipated;
   j["relative_residual"] = b.relativeResidual;
@@ -253,6 +254,7 @@ nlohmann::json runSummary(const Model& model, const State& state, const RunTimin
     j["active_region"] = a;
   }
   j["momentum_balance_residual"] = momentumResidual(model, state);
+  if (hasCrushingBody(model)) j["crushed_through_particles"] = state.crushedThrough;
   const EnergyTerms e = energy(model, state);
   j["energy_J"] = {{"kinetic", e.kinetic}, {"elastic", e.elastic}, {"short_range", e.shortRange}};
   j["energy_balance_J"] = energyBalanceJson(model, state);

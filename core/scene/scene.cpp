@@ -226,6 +226,17 @@ BodySpec readBody(TableReader r, const std::filesystem::path& sceneDir, std::siz
   if (b.indenterStiffness && b.shape != BodyShape::Sphere) {
     throw InputError(r.where("indenter_stiffness"), "only a sphere can be a LAMMPS indenter");
   }
+  b.crushingPressure = r.optionalNumber("crushing_pressure", 0, 1e10, true);
+  if (b.crushingPressure && b.indenterStiffness) {
+    throw InputError(r.where("crushing_pressure"),
+                     "a LAMMPS indenter has no panels to crush at; give indenter_stiffness or "
+                     "crushing_pressure, not both");
+  }
+  if (b.crushingPressure && b.detection != ContactDetection::Continuous) {
+    throw InputError(r.where("crushing_pressure"),
+                     "needs contact = \"continuous\" (a particle's entry point on the surface is "
+                     "where its crushing starts)");
+  }
   r.finish();
   return b;
 }
@@ -302,9 +313,24 @@ Scene parseScene(const std::string& tomlText, const std::string& sourceName,
       throw InputError(sourceName + ": body", "must be an array of tables [[body]]");
     }
     std::size_t i = 0;
+    int crushingBodies = 0;
     for (auto& b : *bodies->as_array()) {
-      scene.bodies.push_back(readBody(
-          TableReader(*b.as_table(), sourceName, "body." + std::to_string(i) + "."), sceneDir, i));
+      const TableReader reader(*b.as_table(), sourceName, "body." + std::to_string(i) + ".");
+      scene.bodies.push_back(readBody(reader, sceneDir, i));
+      if (scene.bodies.back().crushingPressure) {
+        // A particle keeps one entry point (State::panelEntry), so one body crushes.
+        if (++crushingBodies > 1) {
+          throw InputError(reader.where("crushing_pressure"),
+                           "only one body of a scene can crush the ice (crushing_pressure)");
+        }
+        // The softening tail breaks a bond only at the tail's end, not past s0, so a particle
+        // crushed through would keep its bonds.
+        if (scene.ice.softeningTail) {
+          throw InputError(reader.where("crushing_pressure"),
+                           "cannot be combined with ice.bond_law = \"softening\"; use the "
+                           "brittle bond law");
+        }
+      }
       ++i;
     }
   }

@@ -140,6 +140,12 @@ struct BodySpec {
   bool groupCulling = true;
   // LAMMPS-compatible spherical indenter force K (R - r)^2 instead of panel contact.
   std::optional<double> indenterStiffness;  // K [N/m^3]
+  // The ice crushes at the panels at this pressure [Pa] (docs/milling-physics.md, "Crushing at
+  // the panels"): a particle that enters the surface gets at most crushing pressure x dx^2 x dt
+  // of normal impulse a step, so where the body moves into the ice faster than the ice can be
+  // pushed, the face crushes through it, one particle's thickness (dx) at a time, at that
+  // pressure whatever dx. Unset: the momentum-exchange contact of Ye et al. (2017).
+  std::optional<double> crushingPressure;
 };
 
 struct TimeSpec {
