@@ -76,6 +76,8 @@ void expectResumeIsBitIdentical(const std::string& toml, const std::string& name
   EXPECT_EQ(straight.plasticSet, resumed.state.plasticSet);
   EXPECT_EQ(straight.ledger.fracture, resumed.state.ledger.fracture);
   EXPECT_EQ(straight.contactImpulseOnIce, resumed.state.contactImpulseOnIce);
+  EXPECT_EQ(straight.ledger.panelCrushing, resumed.state.ledger.panelCrushing);
+  EXPECT_EQ(straight.crushedThrough, resumed.state.crushedThrough);
   EXPECT_GT(straight.brokenBonds, 0u);
 }
 
@@ -115,6 +117,18 @@ TEST(Checkpoint, ResumeOfCrushingIceInFloatIsBitIdentical) {
                                                          "crushed_friction = 0.3",
                                                          "friction = 0.1"),
       "crushing");
+}
+
+TEST(Checkpoint, ResumeWhileBladesCrushAtThePanelsIsBitIdentical) {
+  // The particles' entry points on the blades are state: a resume that lost them would treat
+  // the particles inside a blade as new entries, or as free.
+  const std::string toml =
+      test::miniMillingScene("compressive_strength = 5e6", "crushing_pressure = 5e6");
+  expectResumeIsBitIdentical(toml, "panel_crushing");
+  const auto model = test::modelFromToml(toml);
+  State state = makeInitialState(*model);
+  while (static_cast<long>(state.step) < model->time.steps) step(*model, state);
+  EXPECT_GT(state.ledger.panelCrushing, 0) << "the blades crushed nothing";
 }
 
 TEST(Checkpoint, ResumeAtTwoThreadsIsBitIdentical) {
