@@ -192,6 +192,11 @@ nlohmann::json modelFigures(const Model& model, int threads, const nlohmann::jso
     jb["groups"] = b.mesh.groupNames;
     jb["bounding_radius_m"] = b.boundingRadius;
     jb["rotation_rate_rev_per_s"] = b.spec.rotationRate;
+    // The contact law, so that a run's outputs say which one its loads come from.
+    jb["contact"] = b.spec.indenterStiffness  ? "LAMMPS indenter"
+                    : b.spec.crushingPressure ? "crushing at the panels"
+                                              : "momentum exchange";
+    if (b.spec.crushingPressure) jb["crushing_pressure_Pa"] = *b.spec.crushingPressure;
     if (b.spec.shape == BodyShape::Propeller) {
       const PropellerGeometry g = loadPropellerGeometry(b.spec.geometryFile);
       const PropellerFigures f =
