@@ -134,3 +134,14 @@ TEST(PanelCrushing, SceneRefusesWhatTheLawCannotDo) {
   EXPECT_NE(softening.find("softening"), std::string::npos) << softening;
   EXPECT_EQ(message({"body.0.crushing_pressure=2e6"}), "");
 }
+
+TEST(PanelCrushing, OutputsNameTheContactLaw) {
+  const auto crushing = test::modelFromToml(plateScene(0.0025, "crushing_pressure = 2e6\n"));
+  const nlohmann::json a = modelFigures(*crushing, 1, nlohmann::json::object());
+  EXPECT_EQ(a["bodies"][0]["contact"], "crushing at the panels");
+  EXPECT_EQ(a["bodies"][0]["crushing_pressure_Pa"], 2e6);
+  const auto exchange = test::modelFromToml(plateScene(0.0025, ""));
+  const nlohmann::json b = modelFigures(*exchange, 1, nlohmann::json::object());
+  EXPECT_EQ(b["bodies"][0]["contact"], "momentum exchange");
+  EXPECT_FALSE(b["bodies"][0].contains("crushing_pressure_Pa"));
+}
