@@ -290,7 +290,7 @@ int runConvergence(const ConvergenceArgs& args) {
   }
   std::fprintf(stderr,
                "  expected stepping time about %s (cost estimate, machine probe; %d of %zu "
-               "variants' steps timed on their initial state%s)\n",
+               "variants' steps timed at their start and in the middle of their run%s)\n",
                formatDuration(estimatedTotal).c_str(), timedVariants, study.variants().size(),
                load.c_str());
   // One estimate a run (each variant's, once a history), for the time left after each run.

@@ -409,14 +409,16 @@ TEST(CostEstimate, TimedStepOfTheModelIsTheStepInItsLayout) {
   size.timedStep_s = {{1, 2e-4}, {2, 3e-4}};
   const SteppingPlan plan = planStepping(f, size, 0, {}, BondLayout::Best, 2);
   EXPECT_EQ(plan.threads, 1);
-  EXPECT_NE(plan.why.find("timed on this scene's initial state"), std::string::npos) << plan.why;
+  EXPECT_NE(plan.why.find("timed on this scene at its start and in the middle of its run"),
+            std::string::npos)
+      << plan.why;
   EXPECT_EQ(plan.why.find("cores busy"), std::string::npos) << plan.why;
   // A step timed while other processes shared the cores is not used, and the plan says so.
   size.timedOtherBusyCores = 1.1;
   EXPECT_FALSE(estimateCost(f, size, true, 2, {}, 2).stepTimedOnModel);
   EXPECT_DOUBLE_EQ(estimateCost(f, size, true, 2, {}, 2).step_s, probedStep);
   const SteppingPlan loaded = planStepping(f, size, 0, {}, BondLayout::Best, 2);
-  EXPECT_NE(loaded.why.find("the step timed on this scene's initial state is not used: other "
+  EXPECT_NE(loaded.why.find("the step timed on this scene is not used: other "
                             "processes kept 1.1 cores busy"),
             std::string::npos)
       << loaded.why;
@@ -465,6 +467,23 @@ TEST(MachineProbe, TimesTheModelsOwnStepAtEachThreadCount) {
   const RunSize size = timedRunSizeOf(*model, fakeProbeFigures(1e-9, 2e-9, 1e-5, 3e-5), 0);
   EXPECT_EQ(size.timedStencil, usesLatticeStencil(*model));
   EXPECT_EQ(size.timedStep_s.size(), 2u);
+}
+
+TEST(MachineProbe, StateCarriedToATimeHasTheIceFedAndTheClockThere) {
+  // The timed step's second half: the ice carried by its feed to the middle of the run, so
+  // that the propeller, posed by the clock, stands in it.
+  const auto model = test::modelFromToml(test::miniMillingScene(""));
+  const State start = makeInitialState(*model);
+  const double t = 0.5 * model->time.dt * static_cast<double>(model->time.steps);
+  const State carried = stateCarriedTo(*model, t);
+  EXPECT_DOUBLE_EQ(carried.time, t);
+  EXPECT_EQ(carried.step, static_cast<std::uint64_t>(std::llround(t / model->time.dt)));
+  ASSERT_EQ(carried.position.size(), start.position.size());
+  const Vec3 drift = Vec3(-0.5, 0, 0) * t;
+  for (std::size_t i = 0; i < start.position.size(); ++i) {
+    EXPECT_LT((carried.position[i] - start.position[i] - drift).norm(), 1e-12) << i;
+  }
+  EXPECT_EQ(carried.velocity, start.velocity);
 }
 
 TEST(SteppingPlan, LiveViewLeavesItsCoreToTheRenderer) {

@@ -28,8 +28,9 @@ namespace {
 
 constexpr char kMagic[] = "PROPICE CHECKPOINT\n";
 constexpr std::size_t kMagicBytes = sizeof kMagic - 1;
-constexpr std::uint32_t kFormat =
-    3;  // 2: the bond layout after the thread count; 3: panel crushing
+// 2: the bond layout after the thread count; 3: the particles' panel entries (crushing at the
+// panels) and their crushed-through flags.
+constexpr std::uint32_t kFormat = 3;
 constexpr std::size_t kTrailerBytes = 2 * sizeof(std::uint64_t);
 
 std::uint64_t fnv1a(const unsigned char* data, std::size_t n, std::uint64_t h) {

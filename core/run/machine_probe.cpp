@@ -20,6 +20,7 @@
 
 #include "core/base/other_load.hpp"
 #include "core/base/thread_team.hpp"
+#include "core/ice/boundary.hpp"
 #include "core/model/model.hpp"
 #include "core/model/state.hpp"
 #include "core/physics/integrator.hpp"
@@ -217,6 +218,15 @@ double otherBusyCoresNow(double window_s) {
   return meter.otherBusyCores();
 }
 
+State stateCarriedTo(const Model& model, double t) {
+  State s = makeInitialState(model);
+  const Vec3 drift = rigidVelocity(model.scene) * t;
+  for (Vec3& x : s.position) x += drift;
+  s.time = t;
+  s.step = static_cast<std::uint64_t>(std::llround(t / model.time.dt));
+  return s;
+}
+
 std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
                                                    const std::vector<int>& threadCounts,
                                                    double* otherBusyCores) {
@@ -225,12 +235,23 @@ std::vector<std::pair<int, double>> timeModelSteps(const Model& model,
   if (static_cast<double>(model.bonds.size()) > kTimedStepMaxBonds) return times;
   const OtherLoadMeter load;
   const int before = omp_get_max_threads();
-  State scratch = makeInitialState(model);
-  for (int threads : threadCounts) {
-    omp_set_num_threads(std::max(1, threads));
-    // The first call of each count also builds the kernel's buffers for it: medianCall_s
-    // leaves its first call out.
-    times.emplace_back(threads, medianCall_s([&] { step(model, scratch); }));
+  // One scratch state at a time: the start at every thread count, then the middle.
+  std::vector<double> start_s;
+  {
+    State atStart = makeInitialState(model);
+    for (int threads : threadCounts) {
+      omp_set_num_threads(std::max(1, threads));
+      // The first call of each count also builds the kernel's buffers for it: medianCall_s
+      // leaves its first call out.
+      start_s.push_back(medianCall_s([&] { step(model, atStart); }));
+    }
+  }
+  State inTheCut =
+      stateCarriedTo(model, 0.5 * model.time.dt * static_cast<double>(model.time.steps));
+  for (std::size_t k = 0; k < threadCounts.size(); ++k) {
+    omp_set_num_threads(std::max(1, threadCounts[k]));
+    const double middle_s = medianCall_s([&] { step(model, inTheCut); });
+    times.emplace_back(threadCounts[k], 0.5 * (start_s[k] + middle_s));
   }
   omp_set_num_threads(before);
   releaseThisThreadsTeam();  // as the probe: the stepping thread's team comes later

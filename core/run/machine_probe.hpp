@@ -14,6 +14,7 @@
 namespace propice {
 
 struct Model;
+struct State;
 
 // What the per-bond cost depends on besides the machine: the bonds per particle (horizon
 // factor m), whether bonds yield in compression (only the rows have the yield, and it costs
@@ -94,13 +95,21 @@ double perBondAt(const ProbeFigures& figures, const ThreadCosts& costs, bool ste
 // the calling thread's OpenMP thread count as it found it.
 ProbeFigures probeMachine(const ProbeKey& key);
 
-// The wall time of one step of `model` itself, stepped from its initial state on a scratch
-// copy, at each of `threadCounts` (pairs of threads and seconds). The probe's blocks have no
-// bodies, supports or layers: on the default milling scene its figures made a step 0.22 ms
-// where the run took 0.32, and a step of the scene's own initial state 0.30 (2026-12-18,
-// docs/performance.md). Empty for a model above kTimedStepMaxBonds bonds, where the bond pass
-// is nearly all of a step and the probe's rates stand for it, and the scratch state would
-// double the run's memory.
+// The initial state of `model` with the ice carried rigidly by its feed to time `t` and the
+// clock at `t`: the bodies where they are then, the ice as if nothing had cut it.
+State stateCarriedTo(const Model& model, double t);
+
+// The wall time of one step of `model` itself, on scratch copies, at each of `threadCounts`
+// (pairs of threads and seconds): the mean of a step from its initial state and of one from
+// the state carried to the middle of the run (stateCarriedTo), where the bodies are in the
+// ice. The probe's blocks have no bodies, supports or layers: on the default milling scene
+// its figures made a step 0.22 ms where the run took 0.32, and a step of the scene's own
+// initial state 0.30 (2026-12-18, docs/performance.md). The initial state has the bodies
+// clear of the ice, so its step has none of the contact the run pays for once they cut
+// (about a tenth of the default scene's step); the run's mean lies between the two.
+// Empty for a model above kTimedStepMaxBonds bonds, where the bond pass is nearly all of a
+// step and the probe's rates stand for it, and the scratch states would double the run's
+// memory.
 // `otherBusyCores`, when given, receives the cores other processes kept busy meanwhile (< 0:
 // not known or not timed): a step timed on shared cores is not the machine's (a 2-thread step
 // of 40 ms against 3.6 ms alone, the full block at dx 2.1 mm beside another 2-thread run,

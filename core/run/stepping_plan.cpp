@@ -135,11 +135,11 @@ SteppingPlan planStepping(const ProbeFigures& figures, const RunSize& size, int 
     }
   }
   if (best.cost.stepTimedOnModel) {
-    why += ", timed on this scene's initial state";
+    why += ", timed on this scene at its start and in the middle of its run";
   } else if (timedStepTakenUnderLoad(size)) {
     char busy[200];
     std::snprintf(busy, sizeof busy,
-                  "; the step timed on this scene's initial state is not used: other processes "
+                  "; the step timed on this scene is not used: other processes "
                   "kept %.1f cores busy meanwhile",
                   size.timedOtherBusyCores);
     why += busy;
