@@ -106,7 +106,9 @@ State stateCarriedTo(const Model& model, double t);
 // its figures made a step 0.22 ms where the run took 0.32, and a step of the scene's own
 // initial state 0.30 (2026-12-18, docs/performance.md). The initial state has the bodies
 // clear of the ice, so its step has none of the contact the run pays for once they cut
-// (about a tenth of the default scene's step); the run's mean lies between the two.
+// (about a tenth of the default scene's step). The run's mean step still lies above both:
+// the ice the cut breaks costs more than intact ice (docs/performance.md, "The step timed in
+// the cut as well").
 // Empty for a model above kTimedStepMaxBonds bonds, where the bond pass is nearly all of a
 // step and the probe's rates stand for it, and the scratch states would double the run's
 // memory.
